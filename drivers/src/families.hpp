@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "proprio/drivers/parser_factory.hpp"
+#include "proprio/drivers/protocol.hpp"
 
 namespace proprio::drivers::detail {
 
@@ -14,5 +15,11 @@ std::unique_ptr<ImuParser> make_valve_parser(std::string_view name, const Parser
 std::unique_ptr<ImuParser> make_sony_parser(std::string_view name, const ParserConfig&, std::string& error);
 std::unique_ptr<ImuParser> make_nintendo_parser(std::string_view name, const ParserConfig&, std::string& error);
 std::unique_ptr<ImuParser> make_razer_parser(std::string_view name, const ParserConfig&, std::string& error);
+
+// Each family's start-up/keep-alive table; nullptr for names it does not own.
+const DeviceProtocol* find_valve_protocol(std::string_view name) noexcept;
+const DeviceProtocol* find_sony_protocol(std::string_view name) noexcept;
+const DeviceProtocol* find_nintendo_protocol(std::string_view name) noexcept;
+const DeviceProtocol* find_razer_protocol(std::string_view name) noexcept;
 
 }  // namespace proprio::drivers::detail

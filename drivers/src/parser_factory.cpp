@@ -28,4 +28,12 @@ std::unique_ptr<ImuParser> make_parser(std::string_view name, const ParserConfig
   return nullptr;
 }
 
+const DeviceProtocol* find_protocol(std::string_view name) noexcept {
+  for (auto f : {&detail::find_valve_protocol, &detail::find_sony_protocol,
+                 &detail::find_nintendo_protocol, &detail::find_razer_protocol}) {
+    if (const DeviceProtocol* p = f(name)) return p;
+  }
+  return nullptr;
+}
+
 }  // namespace proprio::drivers

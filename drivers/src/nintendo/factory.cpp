@@ -7,4 +7,6 @@ std::unique_ptr<ImuParser> make_nintendo_parser(std::string_view, const ParserCo
   return nullptr;
 }
 
+const DeviceProtocol* find_nintendo_protocol(std::string_view) noexcept { return nullptr; }
+
 }  // namespace proprio::drivers::detail

@@ -7,4 +7,6 @@ std::unique_ptr<ImuParser> make_razer_parser(std::string_view, const ParserConfi
   return nullptr;
 }
 
+const DeviceProtocol* find_razer_protocol(std::string_view) noexcept { return nullptr; }
+
 }  // namespace proprio::drivers::detail

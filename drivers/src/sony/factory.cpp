@@ -7,4 +7,6 @@ std::unique_ptr<ImuParser> make_sony_parser(std::string_view, const ParserConfig
   return nullptr;
 }
 
+const DeviceProtocol* find_sony_protocol(std::string_view) noexcept { return nullptr; }
+
 }  // namespace proprio::drivers::detail

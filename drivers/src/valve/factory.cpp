@@ -7,4 +7,6 @@ std::unique_ptr<ImuParser> make_valve_parser(std::string_view, const ParserConfi
   return nullptr;
 }
 
+const DeviceProtocol* find_valve_protocol(std::string_view) noexcept { return nullptr; }
+
 }  // namespace proprio::drivers::detail

@@ -1,0 +1,57 @@
+// Crouch vs lean vs step from the head position (the paper's method and better ones).
+// Inputs are in the *body frame* the solver maintains: origin on the floor under the
+// standing pelvis (the support centre), x forward along the pelvis heading, y up.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "proprio/ik/body_io.hpp"
+
+namespace proprio::ik {
+
+enum class PostureMode : std::uint8_t {
+  paper_exact,     // the paper's printed formulas, implemented literally
+  paper_sensible,  // the dimensionally consistent reading (docs/posture.md)
+  improved,        // hysteresis, head velocity and pitch, hand cues (the default)
+};
+
+struct PostureInput {
+  std::int64_t t_ns = 0;
+  glm::vec3 head_body_m{0.0f};      // head position in the body frame described above
+  glm::quat head_orientation_body{1.0f, 0.0f, 0.0f, 0.0f};
+  glm::vec3 left_hand_body_m{0.0f};
+  glm::vec3 right_hand_body_m{0.0f};
+  bool hands_valid = false;
+  float standing_head_height_m = 1.6f;  // calibrated head height when standing upright
+};
+
+struct PostureOutput {
+  Posture state = Posture::stand;
+  float confidence = 0.0f;  // 0..1
+};
+
+// Job-style classifier; keeps only the state its mode needs (hysteresis, velocity filters).
+class PostureClassifier {
+ public:
+  explicit PostureClassifier(PostureMode mode = PostureMode::improved) noexcept : mode_(mode) {}
+  [[nodiscard]] bool Validate(const PostureInput& in) const noexcept;
+  // Returns false (and leaves `out` unchanged) when the input does not validate.
+  bool Run(const PostureInput& in, PostureOutput& out) noexcept;
+  void Reset() noexcept;
+  [[nodiscard]] PostureMode mode() const noexcept { return mode_; }
+
+ private:
+  PostureMode mode_;
+  // Filter state for the improved mode (owned by the posture implementation).
+  Posture last_state_ = Posture::stand;
+  std::int64_t last_t_ns_ = 0;
+  glm::vec3 last_head_body_m_{0.0f};
+  float head_speed_mps_ = 0.0f;
+  float state_hold_s_ = 0.0f;
+  bool has_last_ = false;
+};
+
+}  // namespace proprio::ik
