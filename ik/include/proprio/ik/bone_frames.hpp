@@ -1,0 +1,28 @@
+// Small helpers shared by the solvers: heading frames and bone orientations.
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+namespace proprio::ik {
+
+// Yaw (radians, about +Y, 0 = facing -Z) of an orientation's forward (-Z) axis; stays
+// defined when looking straight up or down (the up axis then supplies the heading).
+[[nodiscard]] float YawOf(const glm::quat& q) noexcept;
+
+// Rotation about +Y by yaw_rad.
+[[nodiscard]] glm::quat YawRotation(float yaw_rad) noexcept;
+
+// World orientation of a bone whose rest direction (in the heading frame `q_heading`) is
+// `rest_dir` and whose current world direction is `dir`: the shortest arc from the rest
+// direction, applied on top of the heading. A zero `dir` keeps the heading.
+[[nodiscard]] glm::quat BoneOrientation(const glm::quat& q_heading, const glm::vec3& rest_dir,
+                                        const glm::vec3& dir) noexcept;
+
+// Normalised v, or `fallback` when v is (near) zero or not finite.
+[[nodiscard]] glm::vec3 SafeNormalize(const glm::vec3& v, const glm::vec3& fallback) noexcept;
+
+// Wraps an angle to (-pi, pi].
+[[nodiscard]] float WrapPi(float a_rad) noexcept;
+
+}  // namespace proprio::ik
