@@ -1,6 +1,8 @@
 // Crouch vs lean vs step from the head position (the paper's method and better ones).
 // Inputs are in the *body frame* the solver maintains: origin on the floor under the
-// standing pelvis (the support centre), x forward along the pelvis heading, y up.
+// standing pelvis (the support centre), x forward along the pelvis heading, y up (so z
+// points to the user's right). The head's forward axis is the device's -Z (core/pose.hpp):
+// looking along the heading means head_orientation_body * (0,0,-1) = (1,0,0).
 #pragma once
 
 #include <cstdint>
@@ -9,6 +11,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "proprio/ik/body_io.hpp"
+#include "proprio/ik/posture/improved.hpp"
 
 namespace proprio::ik {
 
@@ -45,13 +48,8 @@ class PostureClassifier {
 
  private:
   PostureMode mode_;
-  // Filter state for the improved mode (owned by the posture implementation).
-  Posture last_state_ = Posture::stand;
-  std::int64_t last_t_ns_ = 0;
-  glm::vec3 last_head_body_m_{0.0f};
-  float head_speed_mps_ = 0.0f;
-  float state_hold_s_ = 0.0f;
-  bool has_last_ = false;
+  posture::ImprovedParams params_{};  // one set for all users (docs/posture.md)
+  posture::ImprovedState improved_{};
 };
 
 }  // namespace proprio::ik
