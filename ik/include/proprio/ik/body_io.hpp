@@ -46,6 +46,7 @@ struct Calibration {
   float height_m = 1.75f;    // standing height, crown to floor
   float arm_span_m = 1.75f;  // fingertip to fingertip in T-pose
   std::int64_t calibrated_at_ns = 0;  // 0 = defaults, never calibrated
+  std::uint32_t generation = 0;       // +1 on every (re)calibration, so none is silent
 };
 
 inline constexpr std::size_t kMaxArcPoints = 32;

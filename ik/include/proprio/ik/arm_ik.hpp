@@ -1,0 +1,56 @@
+// One arm: clavicle, shoulder, elbow, wrist. Two-bone IK whose pole (elbow direction)
+// blends the forearm direction read from the hand's orientation with a torso-relative
+// default (down, out, back); the clavicle rotates towards far reaches; the forearm takes
+// half of the hand's twist. Keeps the last bend plane so the elbow never flips.
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "proprio/ik/skeleton.hpp"
+
+namespace proprio::ik {
+
+struct ArmParams {
+  float hand_pole_weight = 0.8f;   // trust in the hand's forearm direction
+  float reach_start = 0.85f;       // clavicle starts to follow beyond this share of reach
+  float max_clavicle_rad = 0.35f;  // at full reach
+  float min_elbow_flex_rad = 0.0f;
+  float max_elbow_flex_rad = 2.6f;  // ~150 deg
+  float forearm_twist_share = 0.5f;
+};
+
+struct ArmInput {
+  int side = 0;                    // 0 = left (-x), 1 = right (+x)
+  glm::vec3 upper_chest_m{0.0f};
+  glm::quat torso{1.0f, 0.0f, 0.0f, 0.0f};  // world orientation of the chest frame
+  glm::vec3 wrist_target_m{0.0f};
+  glm::vec3 forearm_dir{0.0f, 1.0f, 0.0f};  // wrist -> elbow per the hand (world, unit)
+  glm::quat hand_orientation{1.0f, 0.0f, 0.0f, 0.0f};
+  bool hand_valid = true;          // false: arm hangs, pole from the torso only
+  const BodyDimensions* body = nullptr;
+};
+
+struct ArmOutput {
+  glm::vec3 clavicle_m{0.0f};  // the VRM shoulder bone
+  glm::vec3 shoulder_m{0.0f};  // upper-arm root
+  glm::vec3 elbow_m{0.0f};
+  glm::vec3 wrist_m{0.0f};
+  float forearm_twist_rad = 0.0f;
+  bool reached = false;
+};
+
+class ArmSolver {
+ public:
+  explicit ArmSolver(const ArmParams& params = {}) noexcept : p_(params) {}
+  [[nodiscard]] bool Validate(const ArmInput& in) const noexcept;
+  bool Run(const ArmInput& in, ArmOutput& out) noexcept;
+  void Reset() noexcept { has_normal_ = false; }
+
+ private:
+  ArmParams p_;
+  glm::vec3 last_normal_{0.0f};
+  bool has_normal_ = false;
+};
+
+}  // namespace proprio::ik

@@ -1,0 +1,79 @@
+// The full-body solver: headset + two controllers -> 22 VRM bones, posture, calibration.
+// Order per frame: device offsets -> T-pose check -> heading -> posture -> pelvis ->
+// spine (FABRIK) -> arms -> feet (stepper) -> legs. All state lives in the solver; Run()
+// allocates nothing and throws nothing.
+#pragma once
+
+#include <array>
+
+#include "proprio/ik/arm_ik.hpp"
+#include "proprio/ik/body_io.hpp"
+#include "proprio/ik/foot_stepper.hpp"
+#include "proprio/ik/hand_offset.hpp"
+#include "proprio/ik/pelvis_heading.hpp"
+#include "proprio/ik/pelvis_placement.hpp"
+#include "proprio/ik/posture/classifier.hpp"
+#include "proprio/ik/skeleton.hpp"
+#include "proprio/ik/tpose_calibration.hpp"
+
+namespace proprio::ik {
+
+struct BodySolverConfig {
+  glm::vec3 head_joint_in_headset_m{0.0f, -0.09f, 0.08f};  // skull base behind/below the eyes
+  HandOffset right_hand = OffsetFor(ControllerModel::oculus_touch);
+  HandOffset left_hand = Mirrored(OffsetFor(ControllerModel::oculus_touch));
+  PostureMode posture_mode = PostureMode::improved;
+  bool auto_tpose = true;  // recalibrate when a T-pose is held (reported, never silent)
+  HeadingParams heading{};
+  PelvisParams pelvis{};
+  ArmParams arm{};
+  StepperParams stepper{};
+  TPoseParams tpose{};
+  float spine_bend_limit_rad = 0.45f;  // per spine joint
+  float chest_twist_share = 0.3f;      // of the head's and hands' yaw off the pelvis
+};
+
+// Extra per-frame diagnostics (not published in the shm frame).
+struct BodyDiagnostics {
+  GaitState gait = GaitState::idle;
+  std::array<bool, 2> foot_planted{};
+  float heading_rad = 0.0f;
+  float lean_share = 0.0f;
+  CalibrationEvent calibration{};
+};
+
+class BodySolver {
+ public:
+  explicit BodySolver(const BodySolverConfig& config = {}) noexcept;
+
+  // Sets the body (e.g. a loaded profile, or manual values); counts as a calibration.
+  void SetProfile(const BodyProfile& profile, std::int64_t t_ns) noexcept;
+  [[nodiscard]] const BodyProfile& profile() const noexcept { return profile_; }
+  [[nodiscard]] const BodyDimensions& dimensions() const noexcept { return body_; }
+
+  // False when the head pose is missing or not finite (then Run leaves `out` untouched).
+  [[nodiscard]] bool Validate(const BodyInput& in) const noexcept;
+  bool Run(const BodyInput& in, BodyOutput& out) noexcept;
+  void Reset() noexcept;
+  [[nodiscard]] const BodyDiagnostics& diagnostics() const noexcept { return diag_; }
+
+ private:
+  void ApplyProfile(std::int64_t t_ns) noexcept;
+
+  BodySolverConfig cfg_;
+  BodyProfile profile_{};
+  BodyDimensions body_{};
+  Calibration calibration_{};
+  PelvisHeadingFilter heading_;
+  PostureClassifier classifier_;
+  TPoseDetector tpose_;
+  FootStepper stepper_;
+  std::array<ArmSolver, 2> arms_;
+  std::array<glm::vec3, 5> spine_m_{};  // hips, spine, chest, upperChest, neck (warm start)
+  glm::vec3 last_pelvis_m_{0.0f};
+  PostureOutput posture_{};
+  BodyDiagnostics diag_{};
+  bool has_last_ = false;
+};
+
+}  // namespace proprio::ik

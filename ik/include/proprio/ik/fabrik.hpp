@@ -1,0 +1,31 @@
+// FABRIK (Aristidou & Lasenby 2011) for a chain with both ends pinned, plus a bend limit
+// between consecutive segments. Used for the spine, hips -> head.
+#pragma once
+
+#include <span>
+
+#include <glm/vec3.hpp>
+
+namespace proprio::ik {
+
+struct FabrikJob {
+  // Inputs.
+  std::span<const float> lengths_m;  // segment i joins points[i] and points[i + 1]
+  glm::vec3 root_m{0.0f};            // where points[0] should be (the pelvis)
+  glm::vec3 target_m{0.0f};          // where points.back() must end (the head)
+  float max_bend_rad = 0.6f;         // max angle between consecutive segments
+  glm::vec3 root_direction{0.0f, 1.0f, 0.0f};  // first segment is limited against this
+  int max_iterations = 12;
+  float tolerance_m = 1e-4f;
+  bool end_exact = true;  // when unreachable, slide the root so the end is still exact
+  // In/out: the chain, warm-started from the previous solve (caller-owned).
+  std::span<glm::vec3> points_m;
+  // Outputs.
+  mutable int iterations = 0;
+  mutable float root_error_m = 0.0f;  // |points[0] - root| after the solve
+
+  [[nodiscard]] bool Validate() const noexcept;
+  bool Run() const noexcept;
+};
+
+}  // namespace proprio::ik

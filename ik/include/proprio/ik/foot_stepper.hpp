@@ -1,0 +1,75 @@
+// Feet on the floor: planted feet never slide; a step state machine (idle, step, walk)
+// moves one foot at a time when the pelvis leaves the support region, when the foot is
+// far from where it belongs under the body, or when the body has turned past a threshold.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+namespace proprio::ik {
+
+enum class GaitState : std::uint8_t { idle = 0, step = 1, walk = 2 };
+
+struct StepperParams {
+  float stance_half_width_m = 0.10f;  // lateral ankle offset from the pelvis line
+  float step_threshold_m = 0.14f;     // foot this far from its spot -> step
+  float walk_threshold_m = 0.05f;     // smaller threshold while walking (keep the rhythm)
+  float support_radius_m = 0.16f;     // pelvis this far from the feet midpoint -> step
+  float turn_threshold_rad = 0.52f;   // foot yaw this far from the heading -> step (30 deg)
+  float swing_time_s = 0.36f;
+  float lift_m = 0.06f;               // ankle lift at mid-swing
+  float walk_speed_mps = 0.35f;       // pelvis speed above which the gait is `walk`
+  float lead_time_s = 0.30f;          // place the swing foot where the pelvis is going
+  float velocity_smoothing_s = 0.12f;
+};
+
+struct FootState {
+  glm::vec3 ankle_m{0.0f};  // current ankle position (world)
+  float yaw_rad = 0.0f;     // foot heading
+  bool planted = true;
+  // Swing bookkeeping (valid while !planted).
+  glm::vec3 from_m{0.0f};
+  float from_yaw_rad = 0.0f;
+  float phase = 0.0f;       // 0..1
+};
+
+struct StepperInput {
+  std::int64_t t_ns = 0;
+  glm::vec3 pelvis_m{0.0f};  // hips joint (world)
+  float heading_rad = 0.0f;  // pelvis heading
+  float ankle_height_m = 0.08f;  // ankle joint above the floor when planted
+  float scale = 1.0f;            // body height / 1.75 m: thresholds scale with the body
+};
+
+struct StepperOutput {
+  std::array<glm::vec3, 2> ankle_m{};  // 0 = left, 1 = right
+  std::array<float, 2> foot_yaw_rad{};
+  std::array<bool, 2> planted{};
+  GaitState gait = GaitState::idle;
+  glm::vec3 support_centre_m{0.0f};  // feet midpoint on the floor (y = 0)
+};
+
+class FootStepper {
+ public:
+  explicit FootStepper(const StepperParams& params = {}) noexcept : p_(params) {}
+  [[nodiscard]] bool Validate(const StepperInput& in) const noexcept;
+  bool Run(const StepperInput& in, StepperOutput& out) noexcept;  // false: output untouched
+  void Reset() noexcept { initialised_ = false; }
+  [[nodiscard]] const std::array<FootState, 2>& feet() const noexcept { return feet_; }
+
+ private:
+  [[nodiscard]] glm::vec3 Spot(int foot, const StepperInput& in) const noexcept;
+  void Initialise(const StepperInput& in) noexcept;
+
+  StepperParams p_;
+  std::array<FootState, 2> feet_{};
+  glm::vec3 last_pelvis_m_{0.0f};
+  glm::vec3 velocity_mps_{0.0f};
+  std::int64_t last_t_ns_ = 0;
+  int last_swung_ = 1;
+  bool initialised_ = false;
+};
+
+}  // namespace proprio::ik

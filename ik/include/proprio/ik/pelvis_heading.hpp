@@ -1,0 +1,55 @@
+// Pelvis heading as the paper gives it: estimate = gaze + w_L (head -> left hand)
+// + w_R (head -> right hand), all horizontal; each hand's weight falls as the hand nears
+// the pelvis and is 0 once it is behind it. The body turns only when the estimate is more
+// than `turn_threshold_rad` (15 deg) off the current heading, then interpolates to it.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+namespace proprio::ik {
+
+struct HeadingParams {
+  float turn_threshold_rad = 0.2618f;  // 15 deg
+  float settle_rad = 0.035f;           // a turn ends once within 2 deg of the estimate
+  float turn_rate_radps = 4.0f;        // interpolation speed while turning
+  float hand_weight = 0.5f;            // weight of a hand far in front of the pelvis
+  float hand_full_weight_m = 0.45f;    // forward distance (from the pelvis) of full weight
+};
+
+struct HeadingInput {
+  std::int64_t t_ns = 0;
+  glm::vec3 gaze{0.0f, 0.0f, -1.0f};  // head forward (world), any length
+  glm::vec3 head_m{0.0f};
+  glm::vec3 pelvis_m{0.0f};
+  glm::vec3 left_hand_m{0.0f};
+  glm::vec3 right_hand_m{0.0f};
+  bool left_valid = false;
+  bool right_valid = false;
+};
+
+struct HeadingOutput {
+  float heading_rad = 0.0f;   // yaw about +Y, 0 = facing -Z
+  float estimate_rad = 0.0f;  // the raw paper estimate this frame
+  bool turning = false;
+};
+
+class PelvisHeadingFilter {
+ public:
+  explicit PelvisHeadingFilter(const HeadingParams& params = {}) noexcept : p_(params) {}
+  [[nodiscard]] bool Validate(const HeadingInput& in) const noexcept;
+  bool Run(const HeadingInput& in, HeadingOutput& out) noexcept;  // false: output untouched
+  void Reset(float heading_rad) noexcept;
+  // The raw estimate for a given current heading (exposed for tests and docs).
+  [[nodiscard]] float Estimate(const HeadingInput& in, float current_rad) const noexcept;
+
+ private:
+  HeadingParams p_;
+  float heading_rad_ = 0.0f;
+  std::int64_t last_t_ns_ = 0;
+  bool turning_ = false;
+  bool has_state_ = false;
+};
+
+}  // namespace proprio::ik

@@ -1,0 +1,89 @@
+#include "proprio/ik/arm_ik.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "proprio/ik/bone_frames.hpp"
+#include "proprio/ik/two_bone_ik.hpp"
+
+namespace proprio::ik {
+namespace {
+bool Finite(const glm::vec3& v) noexcept { return std::isfinite(v.x + v.y + v.z); }
+glm::vec3 Perp(const glm::vec3& v, const glm::vec3& axis) noexcept { return v - axis * glm::dot(v, axis); }
+}  // namespace
+
+bool ArmSolver::Validate(const ArmInput& in) const noexcept {
+  return in.body != nullptr && (in.side == 0 || in.side == 1) && Finite(in.upper_chest_m) &&
+         Finite(in.wrist_target_m) && Finite(in.forearm_dir) &&
+         std::isfinite(in.torso.w + in.torso.x + in.torso.y + in.torso.z);
+}
+
+bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
+  if (!Validate(in)) return false;
+  const BodyDimensions& b = *in.body;
+  const float s = in.side == 0 ? -1.0f : 1.0f;
+  const glm::quat torso = glm::normalize(in.torso);
+  const glm::vec3 up = torso * glm::vec3(0.0f, 1.0f, 0.0f);
+  const glm::vec3 out_dir = torso * glm::vec3(s, 0.0f, 0.0f);
+  const glm::vec3 back = torso * glm::vec3(0.0f, 0.0f, 1.0f);
+  const float upper_h = b.neck_height_m - b.shoulder_drop_m - b.upper_chest_height_m;
+  out.clavicle_m = in.upper_chest_m + out_dir * b.clavicle_half_width_m;
+  glm::vec3 shoulder = in.upper_chest_m + out_dir * b.shoulder_half_width_m + up * upper_h;
+  const float reach = b.upper_arm_m + b.forearm_m;
+  glm::vec3 target = in.hand_valid ? in.wrist_target_m : shoulder - up * reach;
+
+  // Clavicle: beyond `reach_start`, swing the shoulder about the clavicle pivot towards the hand.
+  const float share = glm::length(target - shoulder) / reach;
+  if (in.hand_valid && share > p_.reach_start) {
+    const float k = std::clamp((share - p_.reach_start) / (1.2f - p_.reach_start), 0.0f, 1.0f);
+    const glm::vec3 arm = shoulder - out.clavicle_m;
+    const glm::vec3 axis = glm::cross(arm, target - out.clavicle_m);
+    if (glm::length(axis) > 1e-6f) {
+      shoulder = out.clavicle_m + glm::angleAxis(k * p_.max_clavicle_rad, glm::normalize(axis)) * arm;
+    }
+  }
+  out.shoulder_m = shoulder;
+
+  // Pole: the hand's forearm says where the elbow is; the torso default keeps it down and out.
+  const glm::vec3 axis = SafeNormalize(target - shoulder, -up);
+  const glm::vec3 torso_pole = SafeNormalize(Perp(-up + 0.5f * out_dir + 0.3f * back, axis), -up);
+  glm::vec3 pole = torso_pole;
+  if (in.hand_valid) {
+    const glm::vec3 elbow_hint = target + in.forearm_dir * b.forearm_m;
+    const glm::vec3 hand_pole = SafeNormalize(Perp(elbow_hint - shoulder, axis), torso_pole);
+    pole = p_.hand_pole_weight * hand_pole + (1.0f - p_.hand_pole_weight) * torso_pole;
+  }
+  TwoBoneInput ik;
+  ik.root_m = shoulder;
+  ik.target_m = target;
+  ik.upper_m = b.upper_arm_m;
+  ik.lower_m = b.forearm_m;
+  ik.pole = pole;
+  // Continuity: a vanishing pole falls back to the previous bend plane, never a guess.
+  ik.fallback_pole = has_normal_ ? glm::cross(last_normal_, axis) : torso_pole;
+  ik.min_flex_rad = p_.min_elbow_flex_rad;
+  ik.max_flex_rad = p_.max_elbow_flex_rad;
+  const TwoBoneOutput r = SolveTwoBone(ik);
+  last_normal_ = r.bend_normal;
+  has_normal_ = true;
+  out.elbow_m = r.middle_m;
+  out.wrist_m = r.end_m;
+  out.reached = r.reached;
+
+  // Forearm twist: the hand's roll about the forearm axis, measured against the bend normal.
+  const glm::vec3 fore = SafeNormalize(out.wrist_m - out.elbow_m, -up);
+  const glm::vec3 hand_side = Perp(glm::normalize(in.hand_orientation) * glm::vec3(s, 0.0f, 0.0f), fore);
+  const glm::vec3 ref = Perp(r.bend_normal, fore);
+  if (glm::length(hand_side) > 1e-3f && glm::length(ref) > 1e-3f) {
+    const glm::vec3 a = glm::normalize(ref), c = glm::normalize(hand_side);
+    const float ang = std::atan2(glm::dot(glm::cross(a, c), fore), glm::dot(a, c));
+    out.forearm_twist_rad = p_.forearm_twist_share * ang;
+  } else {
+    out.forearm_twist_rad = 0.0f;
+  }
+  return true;
+}
+
+}  // namespace proprio::ik

@@ -1,0 +1,274 @@
+#include "proprio/ik/body_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "proprio/ik/bone_frames.hpp"
+#include "proprio/ik/fabrik.hpp"
+#include "proprio/ik/skeleton_pose.hpp"
+#include "proprio/ik/two_bone_ik.hpp"
+
+namespace proprio::ik {
+namespace {
+bool Finite(const glm::vec3& v) noexcept { return std::isfinite(v.x + v.y + v.z); }
+bool Finite(const glm::quat& q) noexcept { return std::isfinite(q.x + q.y + q.z + q.w); }
+bool Usable(const TrackedPose& t) noexcept {
+  return t.valid && Finite(t.pose.position_m) && Finite(t.pose.orientation);
+}
+glm::vec3 Flat(const glm::vec3& v) noexcept { return {v.x, 0.0f, v.z}; }
+constexpr float kHalfPi = 1.57079632679f;
+}  // namespace
+
+BodySolver::BodySolver(const BodySolverConfig& config) noexcept
+    : cfg_(config),
+      heading_(config.heading),
+      classifier_(config.posture_mode),
+      tpose_(config.tpose),
+      stepper_(config.stepper),
+      arms_{ArmSolver(config.arm), ArmSolver(config.arm)} {
+  ApplyProfile(0);
+}
+
+void BodySolver::ApplyProfile(std::int64_t t_ns) noexcept {
+  const float span = profile_.wrist_span_m();
+  body_ = MakeBodyDimensions(profile_.height_m(), span > 0.0f ? span : -1.0f);
+  calibration_.height_m = body_.height_m;
+  calibration_.arm_span_m = WristSpan(body_);
+  calibration_.calibrated_at_ns = t_ns;
+  calibration_.generation = profile_.generation;
+}
+
+void BodySolver::SetProfile(const BodyProfile& profile, std::int64_t t_ns) noexcept {
+  profile_ = profile;
+  ++profile_.generation;
+  profile_.calibrated_at_ns = t_ns;
+  ApplyProfile(t_ns);
+  Reset();
+}
+
+void BodySolver::Reset() noexcept {
+  heading_ = PelvisHeadingFilter(cfg_.heading);
+  classifier_.Reset();
+  tpose_.Reset();
+  stepper_.Reset();
+  for (auto& a : arms_) a.Reset();
+  has_last_ = false;
+}
+
+bool BodySolver::Validate(const BodyInput& in) const noexcept { return Usable(in.head); }
+
+bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
+  if (!Validate(in)) return false;
+  const BodyDimensions& b = body_;
+  const glm::vec3 up{0.0f, 1.0f, 0.0f};
+
+  // 1. Device offsets: headset -> skull-base joint, controllers -> wrists.
+  const glm::quat q_head = glm::normalize(in.head.pose.orientation);
+  const Pose head_pose{in.head.pose.position_m, q_head};
+  const glm::vec3 head = head_pose.transform_point(cfg_.head_joint_in_headset_m);
+  const std::array<const TrackedPose*, 2> hands{&in.left_hand, &in.right_hand};
+  const std::array<const HandOffset*, 2> offsets{&cfg_.left_hand, &cfg_.right_hand};
+  std::array<bool, 2> hand_ok{};
+  std::array<glm::vec3, 2> wrist{};
+  std::array<glm::vec3, 2> forearm{};
+  std::array<glm::quat, 2> q_hand{};
+  for (std::size_t s = 0; s < 2; ++s) {
+    hand_ok[s] = Usable(*hands[s]);
+    const Pose p{hands[s]->pose.position_m, glm::normalize(hands[s]->pose.orientation)};
+    wrist[s] = hand_ok[s] ? WristFromDevice(p, *offsets[s]) : glm::vec3(0.0f);
+    forearm[s] = hand_ok[s] ? ForearmDirection(p, *offsets[s]) : up;
+    q_hand[s] = hand_ok[s] ? p.orientation : q_head;
+  }
+
+  // 2. T-pose: a held T-pose recalibrates the body, and the output says so.
+  diag_.calibration = CalibrationEvent{};
+  if (cfg_.auto_tpose) {
+    TPoseInput tp{in.t_ns, head, wrist[0], wrist[1], hand_ok[0] && hand_ok[1]};
+    if (tpose_.Run(tp, diag_.calibration) && diag_.calibration.calibrated) {
+      profile_.measured_height_m = diag_.calibration.height_m;
+      profile_.measured_wrist_span_m = diag_.calibration.wrist_span_m;
+      profile_.calibrated_at_ns = in.t_ns;
+      ++profile_.generation;
+      ApplyProfile(in.t_ns);
+    }
+  }
+
+  // The neck hangs below the head along the head's own up axis (nodding moves it).
+  const glm::vec3 neck = head - q_head * glm::vec3(0.0f, b.head_joint_height_m - b.neck_height_m, 0.0f);
+  const float trunk = b.neck_height_m - b.pelvis_height_m;
+  if (!has_last_) {
+    last_pelvis_m_ = neck - up * trunk;
+  }
+
+  // 3. Heading: gaze plus the hands in front of the pelvis, with 15 deg hysteresis.
+  HeadingInput hi;
+  hi.t_ns = in.t_ns;
+  hi.gaze = q_head * glm::vec3(0.0f, 0.0f, -1.0f) - (q_head * glm::vec3(0.0f, 0.0f, -1.0f)).y * (q_head * up);
+  hi.head_m = head;
+  hi.pelvis_m = last_pelvis_m_;
+  hi.left_hand_m = wrist[0];
+  hi.right_hand_m = wrist[1];
+  hi.left_valid = hand_ok[0];
+  hi.right_valid = hand_ok[1];
+  HeadingOutput ho;
+  if (!heading_.Run(hi, ho)) ho.heading_rad = YawOf(q_head);
+  const float heading = ho.heading_rad;
+  const glm::quat q_yaw = YawRotation(heading);
+  const glm::vec3 fwd = q_yaw * glm::vec3(0.0f, 0.0f, -1.0f);
+  const glm::vec3 right = q_yaw * glm::vec3(1.0f, 0.0f, 0.0f);
+
+  // 4. Posture, in the body frame (origin: support centre, x forward, y up, z right).
+  const std::array<FootState, 2>& feet = stepper_.feet();
+  const glm::vec3 support = has_last_ ? Flat(0.5f * (feet[0].ankle_m + feet[1].ankle_m)) : Flat(head);
+  const glm::quat q_world_body = q_yaw * glm::angleAxis(kHalfPi, up);
+  const auto to_body = [&](const glm::vec3& p) {
+    const glm::vec3 d = p - support;
+    return glm::vec3(glm::dot(d, fwd), p.y, glm::dot(d, right));
+  };
+  PostureInput pi;
+  pi.t_ns = in.t_ns;
+  pi.head_body_m = to_body(head);
+  pi.head_orientation_body = glm::conjugate(q_world_body) * q_head;
+  pi.left_hand_body_m = to_body(wrist[0]);
+  pi.right_hand_body_m = to_body(wrist[1]);
+  pi.hands_valid = hand_ok[0] && hand_ok[1];
+  pi.standing_head_height_m = b.head_joint_height_m;
+  classifier_.Run(pi, posture_);
+
+  // 5. Pelvis from the neck and the posture.
+  PelvisInput pin;
+  pin.neck_m = neck;
+  pin.support_centre_m = support;
+  pin.heading_rad = heading;
+  pin.standing_pelvis_height_m = b.pelvis_height_m;
+  pin.trunk_length_m = trunk;
+  pin.posture = posture_.state;
+  pin.posture_confidence = posture_.confidence;
+  const PelvisOutput po = PlacePelvis(cfg_.pelvis, pin);
+
+  // 6. Spine: FABRIK hips -> neck with bend limits; the head is exact by construction.
+  const std::array<float, 4> spine_len{b.spine_height_m - b.pelvis_height_m,
+                                       b.chest_height_m - b.spine_height_m,
+                                       b.upper_chest_height_m - b.chest_height_m,
+                                       b.neck_height_m - b.upper_chest_height_m};
+  if (!has_last_) {
+    float acc = 0.0f;
+    spine_m_[0] = po.pelvis_m;
+    for (std::size_t i = 0; i < 4; ++i) {
+      acc += spine_len[i];
+      spine_m_[i + 1] = po.pelvis_m + up * acc;
+    }
+  }
+  FabrikJob fab;
+  fab.lengths_m = spine_len;
+  fab.root_m = po.pelvis_m;
+  fab.target_m = neck;
+  fab.max_bend_rad = cfg_.spine_bend_limit_rad;
+  fab.root_direction = po.orientation * up;
+  fab.points_m = spine_m_;
+  fab.Run();
+  const glm::vec3 pelvis = spine_m_[0];
+
+  // 7. Arms: chest turned partly towards the gaze and the hands.
+  const float head_yaw_off = WrapPi(YawOf(q_head) - heading);
+  float hands_yaw_off = 0.0f;
+  if (hand_ok[0] && hand_ok[1]) {
+    const glm::vec3 mid = Flat(0.5f * (wrist[0] + wrist[1]) - pelvis);
+    if (glm::dot(mid, fwd) > 0.1f) hands_yaw_off = WrapPi(std::atan2(-mid.x, -mid.z) - heading);
+  }
+  const float chest_yaw = heading + std::clamp(cfg_.chest_twist_share * (head_yaw_off + hands_yaw_off), -0.6f, 0.6f);
+  const glm::quat q_chest = BoneOrientation(YawRotation(chest_yaw), up, spine_m_[4] - spine_m_[2]);
+  std::array<ArmOutput, 2> arm{};
+  for (std::size_t s = 0; s < 2; ++s) {
+    ArmInput ai;
+    ai.side = static_cast<int>(s);
+    ai.upper_chest_m = spine_m_[3];
+    ai.torso = q_chest;
+    ai.wrist_target_m = wrist[s];
+    ai.forearm_dir = forearm[s];
+    ai.hand_orientation = q_hand[s];
+    ai.hand_valid = hand_ok[s];
+    ai.body = &b;
+    arms_[s].Run(ai, arm[s]);
+    if (hand_ok[s]) arm[s].wrist_m = wrist[s];  // the hand is where the controller says
+  }
+
+  // 8. Feet: planted unless the stepper moves one; 9. legs: two-bone IK, knee over the toes.
+  StepperInput si;
+  si.t_ns = in.t_ns;
+  si.pelvis_m = pelvis;
+  si.heading_rad = heading;
+  si.ankle_height_m = b.ankle_height_m;
+  si.scale = b.height_m / 1.75f;
+  StepperOutput so;
+  stepper_.Run(si, so);
+  std::array<glm::vec3, kBoneCount> p{};
+  p[index(Bone::hips)] = pelvis;
+  p[index(Bone::spine)] = spine_m_[1];
+  p[index(Bone::chest)] = spine_m_[2];
+  p[index(Bone::upperChest)] = spine_m_[3];
+  p[index(Bone::neck)] = spine_m_[4];
+  p[index(Bone::head)] = head;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::size_t o = s * 4;
+    p[index(Bone::leftShoulder) + o] = arm[s].clavicle_m;
+    p[index(Bone::leftUpperArm) + o] = arm[s].shoulder_m;
+    p[index(Bone::leftLowerArm) + o] = arm[s].elbow_m;
+    p[index(Bone::leftHand) + o] = arm[s].wrist_m;
+    const float side = s == 0 ? -1.0f : 1.0f;
+    const glm::vec3 hip = pelvis + po.orientation * glm::vec3(side * b.hip_half_width_m, -b.hip_drop_m, 0.0f);
+    const glm::vec3 foot_fwd{-std::sin(so.foot_yaw_rad[s]), 0.0f, -std::cos(so.foot_yaw_rad[s])};
+    TwoBoneInput leg;
+    leg.root_m = hip;
+    leg.target_m = so.ankle_m[s];
+    leg.upper_m = b.thigh_m;
+    leg.lower_m = b.shin_m;
+    leg.pole = foot_fwd + 0.15f * side * right;
+    leg.fallback_pole = fwd;
+    leg.min_flex_rad = 0.0f;
+    leg.max_flex_rad = 2.6f;
+    const TwoBoneOutput r = SolveTwoBone(leg);
+    glm::vec3 ankle = r.end_m;
+    ankle.y = std::max(ankle.y, b.ankle_height_m);  // never through the floor
+    glm::vec3 knee = r.middle_m;
+    knee.y = std::max(knee.y, 0.05f);
+    p[index(Bone::leftUpperLeg) + o] = hip;
+    p[index(Bone::leftLowerLeg) + o] = knee;
+    p[index(Bone::leftFoot) + o] = ankle;
+    glm::vec3 toes = ankle + foot_fwd * b.foot_length_m;
+    toes.y = std::max(ankle.y - 0.6f * b.ankle_height_m, 0.02f);
+    p[index(Bone::leftToes) + o] = toes;
+    diag_.foot_planted[s] = so.planted[s];
+  }
+
+  WriteJointPoses(p, q_yaw, out);
+  out.joints_world[index(Bone::hips)].orientation = po.orientation;
+  out.joints_world[index(Bone::head)].orientation = q_head;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::size_t o = s * 4;
+    const glm::vec3 fore_axis = SafeNormalize(arm[s].wrist_m - arm[s].elbow_m, -up);
+    out.joints_world[index(Bone::leftLowerArm) + o].orientation =
+        glm::angleAxis(arm[s].forearm_twist_rad, fore_axis) * out.joints_world[index(Bone::leftLowerArm) + o].orientation;
+    if (hand_ok[s]) out.joints_world[index(Bone::leftHand) + o].orientation = q_hand[s];
+  }
+  for (std::size_t i = 0; i < kBoneCount; ++i) out.joint_flags[i] = kJointInferred | kJointValid;
+  out.joint_flags[index(Bone::head)] = kJointTracked | kJointValid;
+  for (std::size_t s = 0; s < 2; ++s) {
+    out.joint_flags[index(Bone::leftHand) + s * 4] =
+        hand_ok[s] ? (kJointTracked | kJointValid) : (kJointInferred | kJointValid);
+  }
+  out.posture = posture_.state;
+  out.posture_confidence = posture_.confidence;
+  out.calibration = calibration_;
+
+  diag_.gait = so.gait;
+  diag_.heading_rad = heading;
+  diag_.lean_share = po.lean_share;
+  last_pelvis_m_ = pelvis;
+  has_last_ = true;
+  return true;
+}
+
+}  // namespace proprio::ik

@@ -1,0 +1,78 @@
+#include "proprio/ik/fabrik.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "proprio/ik/bone_frames.hpp"
+
+namespace proprio::ik {
+namespace {
+// Places `next` at `len` from `cur` along (next - cur), but no more than `max_bend` away
+// from `prev_dir` (a cone constraint).
+glm::vec3 Place(const glm::vec3& cur, const glm::vec3& next, float len, const glm::vec3& prev_dir,
+                float max_bend) noexcept {
+  glm::vec3 dir = SafeNormalize(next - cur, prev_dir);
+  const float c = glm::dot(dir, prev_dir);
+  const float c_min = std::cos(max_bend);
+  if (c < c_min) {
+    glm::vec3 perp = dir - prev_dir * c;
+    perp = SafeNormalize(perp, std::fabs(prev_dir.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f)
+                                                            : glm::vec3(1.0f, 0.0f, 0.0f));
+    dir = prev_dir * c_min + perp * std::sin(max_bend);
+  }
+  return cur + dir * len;
+}
+}  // namespace
+
+bool FabrikJob::Validate() const noexcept {
+  if (points_m.size() < 2 || lengths_m.size() + 1 != points_m.size()) return false;
+  for (float l : lengths_m) {
+    if (!(l > 0.0f) || !std::isfinite(l)) return false;
+  }
+  return std::isfinite(root_m.x + root_m.y + root_m.z + target_m.x + target_m.y + target_m.z) &&
+         max_iterations > 0 && max_bend_rad > 0.0f;
+}
+
+bool FabrikJob::Run() const noexcept {
+  iterations = 0;
+  if (!Validate()) return false;
+  const std::size_t n = points_m.size();
+  const glm::vec3 base_dir = SafeNormalize(root_direction, glm::vec3(0.0f, 1.0f, 0.0f));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(points_m[i].x + points_m[i].y + points_m[i].z)) points_m[i] = root_m;
+  }
+  for (int it = 0; it < max_iterations; ++it) {
+    iterations = it + 1;
+    // Backward: from the end target down to the root (bend limit against the child side).
+    points_m[n - 1] = target_m;
+    glm::vec3 dir = SafeNormalize(points_m[n - 1] - points_m[n - 2], base_dir);
+    for (std::size_t k = n - 1; k-- > 0;) {
+      const glm::vec3 p = Place(points_m[k + 1], points_m[k], lengths_m[k], -dir, max_bend_rad);
+      dir = SafeNormalize(points_m[k + 1] - p, dir);
+      points_m[k] = p;
+    }
+    // Forward: from the root back up to the end.
+    points_m[0] = root_m;
+    dir = base_dir;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const glm::vec3 p = Place(points_m[k], points_m[k + 1], lengths_m[k], dir, max_bend_rad);
+      dir = SafeNormalize(p - points_m[k], dir);
+      points_m[k + 1] = p;
+    }
+    if (glm::length(points_m[n - 1] - target_m) < tolerance_m) break;
+  }
+  if (end_exact && glm::length(points_m[n - 1] - target_m) >= tolerance_m) {
+    // Unreachable within the limits: a last backward pass keeps the end exact; the root slides.
+    points_m[n - 1] = target_m;
+    for (std::size_t k = n - 1; k-- > 0;) {
+      const glm::vec3 d = SafeNormalize(points_m[k] - points_m[k + 1], -base_dir);
+      points_m[k] = points_m[k + 1] + d * lengths_m[k];
+    }
+  }
+  root_error_m = glm::length(points_m[0] - root_m);
+  return true;
+}
+
+}  // namespace proprio::ik
