@@ -1,0 +1,215 @@
+// DeviceSession: plays a DeviceProtocol through a HidTransport and feeds the parser.
+#include "proprio/drivers/device_session.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <vector>
+
+namespace proprio::drivers {
+
+namespace {
+
+const char* kind_name(ControlKind kind) noexcept {
+  switch (kind) {
+    case ControlKind::send_feature: return "send feature";
+    case ControlKind::get_feature: return "get feature";
+    case ControlKind::write_output: return "write output";
+    case ControlKind::wait_ms: return "wait";
+  }
+  return "step";
+}
+
+void real_sleep_ms(std::uint32_t ms) {
+  timespec ts{static_cast<time_t>(ms / 1000), static_cast<long>(ms % 1000) * 1'000'000L};
+  while (nanosleep(&ts, &ts) != 0) {
+  }
+}
+
+std::string describe(const DeviceIdentity& id) {
+  std::string s = id.product.empty() ? id.name : id.product;
+  if (!id.path.empty()) s += " (" + id.path + ")";
+  return s;
+}
+
+}  // namespace
+
+const char* to_string(SessionState state) noexcept {
+  switch (state) {
+    case SessionState::idle: return "idle";
+    case SessionState::running: return "running";
+    case SessionState::failed: return "failed";
+    case SessionState::disconnected: return "disconnected";
+  }
+  return "unknown";
+}
+
+DeviceSession::DeviceSession(std::unique_ptr<HidTransport> transport, SessionDeps deps, SessionOptions options)
+    : transport_(std::move(transport)), deps_(std::move(deps)), options_(options) {
+  if (!deps_.make_parser) deps_.make_parser = &drivers::make_parser;
+  if (!deps_.sleep_ms) deps_.sleep_ms = &real_sleep_ms;
+  options_.step_attempts = std::max(options_.step_attempts, 1);
+}
+
+const ParseStats* DeviceSession::parser_stats() const noexcept { return parser_ ? &parser_->stats() : nullptr; }
+
+void DeviceSession::sleep(std::uint32_t ms) {
+  if (ms > 0) deps_.sleep_ms(ms);
+}
+
+void DeviceSession::fail(SessionState state, std::string reason) noexcept {
+  state_ = state;
+  reason_ = std::move(reason);
+}
+
+bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::size_t count, std::string_view phase,
+                             ParserConfig* config) {
+  if (step.kind == ControlKind::wait_ms) {
+    sleep(step.wait_ms);
+    return true;
+  }
+  IoResult r;
+  std::vector<std::uint8_t> reply;
+  for (int attempt = 1; attempt <= options_.step_attempts; ++attempt) {
+    if (attempt > 1) {
+      ++stats_.step_retries;
+      sleep(options_.retry_wait_ms);
+    }
+    switch (step.kind) {
+      case ControlKind::send_feature: r = transport_->send_feature(step.bytes); break;
+      case ControlKind::write_output: r = transport_->write_output(step.bytes); break;
+      case ControlKind::get_feature:
+        reply.assign(std::max<std::size_t>(step.bytes.size(), 1), 0);
+        reply[0] = step.bytes.empty() ? 0 : step.bytes[0];
+        r = transport_->get_feature(reply);
+        break;
+      case ControlKind::wait_ms: break;
+    }
+    if (r.status == IoStatus::ok) {
+      if (step.kind == ControlKind::get_feature && config != nullptr) {
+        reply.resize(std::min(r.bytes, reply.size()));
+        config->feature_reports.push_back(std::move(reply));
+      }
+      return true;
+    }
+    if (r.status == IoStatus::disconnected) break;
+  }
+  char where[64];
+  std::snprintf(where, sizeof where, "%.*s step %zu/%zu", static_cast<int>(phase.size()), phase.data(), index + 1,
+                count);
+  const std::string why = step.why.empty() ? std::string(kind_name(step.kind)) : std::string(step.why);
+  const char* detail = transport_->last_error();
+  std::string line = describe(identity()) + ": " + where + " '" + why + "' ";
+  if (r.status == IoStatus::disconnected) {
+    line += "failed: device disconnected";
+  } else {
+    line += "failed after " + std::to_string(options_.step_attempts) + " tries";
+    if (detail != nullptr && *detail != '\0') line += std::string(": ") + detail;
+  }
+  fail(r.status == IoStatus::disconnected ? SessionState::disconnected : SessionState::failed, std::move(line));
+  return false;
+}
+
+bool DeviceSession::start(std::int64_t now_ns) {
+  if (state_ == SessionState::disconnected) return false;  // needs a new transport
+  parser_.reset();
+  reason_.clear();
+  consecutive_io_errors_ = 0;
+  const DeviceIdentity& id = identity();
+  protocol_ = deps_.protocol != nullptr ? deps_.protocol : find_protocol(id.name);
+  if (protocol_ == nullptr) {
+    ++stats_.start_failures;
+    fail(SessionState::failed, describe(id) + ": proprio has no start-up sequence for '" + id.name + "'");
+    return false;
+  }
+  ParserConfig config;
+  const std::size_t n = protocol_->startup.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!run_step(protocol_->startup[i], i, n, "start-up", &config)) {
+      ++stats_.start_failures;
+      return false;
+    }
+  }
+  std::string error;
+  parser_ = deps_.make_parser(id.name, config, error);
+  if (!parser_) {
+    ++stats_.start_failures;
+    fail(SessionState::failed, describe(id) + ": cannot build the '" + id.name + "' decoder: " +
+                                   (error.empty() ? std::string("unknown device name") : error));
+    return false;
+  }
+  ++stats_.starts;
+  state_ = SessionState::running;
+  stats_.last_report_ns = now_ns;  // the stall timer starts now
+  next_keepalive_ns_ = now_ns + static_cast<std::int64_t>(protocol_->keepalive_period_ms) * 1'000'000;
+  return true;
+}
+
+bool DeviceSession::send_keepalive(std::int64_t now_ns) noexcept {
+  const std::int64_t period_ns = static_cast<std::int64_t>(protocol_->keepalive_period_ms) * 1'000'000;
+  if (protocol_->keepalive.empty() || period_ns <= 0 || now_ns < next_keepalive_ns_) return true;
+  // Next deadline from the schedule, not from now, so the rate does not drift; skip missed ones.
+  next_keepalive_ns_ += period_ns * (1 + (now_ns - next_keepalive_ns_) / period_ns);
+  try {
+    const std::size_t n = protocol_->keepalive.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!run_step(protocol_->keepalive[i], i, n, "keep-alive", nullptr)) {
+        ++stats_.keepalive_failures;
+        // A failed keep-alive is not fatal by itself: the stall timer catches a device
+        // that stops streaming because of it. A disconnect is final.
+        if (state_ != SessionState::disconnected) state_ = SessionState::running;
+        return state_ != SessionState::disconnected;
+      }
+    }
+  } catch (...) {
+    ++stats_.keepalive_failures;
+    return true;
+  }
+  ++stats_.keepalives;
+  return true;
+}
+
+SessionState DeviceSession::pump(std::int64_t now_ns, int timeout_ms, SampleSink& sink) noexcept {
+  if (state_ != SessionState::running) return state_;
+  if (!send_keepalive(now_ns)) return state_;
+  const IoResult r = transport_->read_input(buffer_, timeout_ms);
+  switch (r.status) {
+    case IoStatus::ok: {
+      consecutive_io_errors_ = 0;
+      ++stats_.reports;
+      stats_.last_report_ns = now_ns;
+      const std::size_t len = std::min(r.bytes, buffer_.size());
+      if (parser_->parse(std::span<const std::uint8_t>(buffer_.data(), len), parsed_) != ParseError::none) {
+        ++stats_.rejected;
+        break;
+      }
+      stats_.samples += parsed_.count;
+      if (parsed_.count > 0 || parsed_.input.valid) sink.on_report(identity(), parsed_, now_ns);
+      break;
+    }
+    case IoStatus::timeout:
+      ++stats_.timeouts;
+      break;
+    case IoStatus::disconnected:
+      fail(SessionState::disconnected, describe(identity()) + ": unplugged");
+      return state_;
+    case IoStatus::error:
+      ++stats_.io_errors;
+      if (++consecutive_io_errors_ >= options_.max_consecutive_io_errors) {
+        const char* detail = transport_->last_error();
+        fail(SessionState::failed, describe(identity()) + ": " + std::to_string(consecutive_io_errors_) +
+                                       " read errors in a row" +
+                                       (detail != nullptr && *detail != '\0' ? std::string(": ") + detail : ""));
+        return state_;
+      }
+      break;
+  }
+  if (options_.stall_timeout_ns > 0 && now_ns - stats_.last_report_ns > options_.stall_timeout_ns) {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%.1f", static_cast<double>(now_ns - stats_.last_report_ns) * 1e-9);
+    fail(SessionState::failed, describe(identity()) + ": no reports for " + secs + " s (stream stalled)");
+  }
+  return state_;
+}
+
+}  // namespace proprio::drivers
