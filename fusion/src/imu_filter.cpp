@@ -1,0 +1,254 @@
+// ImuFilter: see imu_filter.hpp for the method; equations are in docs/fusion.md.
+#include "proprio/fusion/imu_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "proprio/fusion/fast_math.hpp"
+
+namespace proprio::fusion {
+
+ImuFilter::ImuFilter(const ImuFilterParams& params) noexcept
+    : p_(params), bias_var_(params.bias_sigma_init_radps * params.bias_sigma_init_radps) {}
+
+namespace {
+bool all_below(const glm::vec3& var, float sigma) {
+  const float v = sigma * sigma;
+  return var.x < v && var.y < v && var.z < v;
+}
+}  // namespace
+
+void ImuFilter::reset() noexcept {
+  const bool use_mag = use_mag_;
+  *this = ImuFilter(p_);
+  use_mag_ = use_mag;
+}
+
+float ImuFilter::bias_sigma_radps() const noexcept {
+  return std::sqrt(std::max(bias_var_.x, std::max(bias_var_.y, bias_var_.z)));
+}
+
+void ImuFilter::set_bias(const glm::vec3& bias_radps, float sigma_radps) noexcept {
+  const float clip = p_.bias_clip_radps;
+  bias_radps_ = glm::clamp(bias_radps, glm::vec3(-clip), glm::vec3(clip));
+  if (!std::isfinite(bias_radps_.x + bias_radps_.y + bias_radps_.z)) bias_radps_ = glm::vec3(0.0f);
+  const float s = std::isfinite(sigma_radps) ? std::max(sigma_radps, 0.0f) : p_.bias_sigma_init_radps;
+  bias_var_ = glm::vec3(std::min(s * s, p_.bias_sigma_init_radps * p_.bias_sigma_init_radps));
+  flags_.bias_converged = all_below(bias_var_, p_.bias_converged_radps);
+}
+
+glm::quat ImuFilter::quat_9d() const noexcept { return quat_about_z(head_c_, head_s_) * quat_6d(); }
+
+void ImuFilter::start(const drivers::ImuSample& s) noexcept {
+  started_ = true;
+  last_t_ns_ = s.t_ns;
+  q_gyr_ = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  acc_lp_I_.reset(s.acc_mps2);
+  acc_samples_ = 1.0f;
+  rest_gyr_lp_.reset(s.gyr_radps);
+  rest_acc_lp_.reset(s.acc_mps2);
+  rest_time_s_ = 0.0f;
+  // Initial tilt straight from the first accelerometer sample (I = sensor frame at t0).
+  const float n = glm::length(s.acc_mps2);
+  q_acc_ = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  if (n > 1e-3f) {
+    const glm::vec3 a = s.acc_mps2 / n;
+    const float qw = std::sqrt(std::max(0.5f * (a.z + 1.0f), 0.0f));
+    q_acc_ = qw > 1e-6f ? glm::quat(qw, 0.5f * a.y / qw, -0.5f * a.x / qw, 0.0f)
+                        : glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
+  }
+  east_S_lp_.reset(glm::conjugate(q_acc_) * glm::vec3(1.0f, 0.0f, 0.0f));
+  north_S_lp_.reset(glm::conjugate(q_acc_) * glm::vec3(0.0f, 1.0f, 0.0f));
+  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, 0.0f);
+}
+
+bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
+  if (!started_) {
+    start(s);
+    return true;
+  }
+  const std::int64_t dt_ns = s.t_ns - last_t_ns_;
+  if (dt_ns <= 0) return false;  // duplicate or out of order
+  last_t_ns_ = s.t_ns;
+  float dt_s = static_cast<float>(dt_ns) * 1e-9f;
+  const bool gap = dt_s > p_.max_gap_s;
+  if (gap) dt_s = p_.max_gap_s;  // hold the rate over at most max_gap, then restart filters
+  if (dt_ns != cached_dt_ns_) {
+    cached_dt_ns_ = dt_ns;
+    gain_acc_ = lp_gain(dt_s, 0.5f * p_.tau_acc_s);
+    gain_rest_ = lp_gain(dt_s, 0.5f * p_.rest_tau_s);
+  }
+  t_since_start_s_ += dt_s;
+
+  // 1. Strapdown: q_gyr <- q_gyr * exp(omega dt / 2), right-multiplied (body rate).
+  const glm::vec3 rate = s.gyr_radps - bias_radps_;
+  last_rate_radps_ = rate;
+  q_gyr_ = normalized_or_identity(q_gyr_ * quat_from_rotvec(rate * dt_s));
+
+  // 2. Tilt: accelerometer in I, low-passed there, then rotated by the current correction.
+  const glm::vec3 acc_I = q_gyr_ * s.acc_mps2;
+  if (gap) {
+    acc_lp_I_.reset(acc_I);
+    acc_samples_ = 1.0f;
+    rest_time_s_ = 0.0f;
+  }
+  acc_samples_ += 1.0f;
+  // Start-up: a running mean until the low-pass has seen tau_acc of data.
+  const float g = std::max(gain_acc_, 1.0f / acc_samples_);
+  const bool settled = g == gain_acc_;
+  const glm::vec3 acc_E = q_acc_ * acc_lp_I_.step(acc_I, g);
+  const float n2 = glm::dot(acc_E, acc_E);
+  glm::vec3 corr_E{0.0f};  // rotation vector applied to the tilt this step (earth frame)
+  if (n2 > 1e-6f) {
+    const glm::vec3 a = acc_E * (1.0f / std::sqrt(n2));
+    // Shortest rotation taking a onto +z: axis a x z = (a.y, -a.x, 0).
+    const float qw = std::sqrt(std::max(0.5f * (a.z + 1.0f), 0.0f));
+    if (qw > 1e-6f) {
+      const float h = 0.5f / qw;
+      const glm::quat qc(qw, a.y * h, -a.x * h, 0.0f);
+      q_acc_ = normalized_or_identity(qc * q_acc_);
+      corr_E = glm::vec3(2.0f * qc.x, 2.0f * qc.y, 0.0f);
+    } else {
+      q_acc_ = normalized_or_identity(glm::quat(0.0f, 1.0f, 0.0f, 0.0f) * q_acc_);
+    }
+  }
+
+  // 3. Rest detection and bias at rest.
+  update_rest(s, dt_s);
+
+  // 4. Bias during motion: the tilt correction undoes drift R*(bias error) in the horizontal
+  //    plane, so its rate, taken back to the sensor frame, measures the bias error there.
+  const glm::quat q6_inv = glm::conjugate(quat_6d());
+  const glm::vec3& east_lp = east_S_lp_.step(q6_inv * glm::vec3(1.0f, 0.0f, 0.0f), g);
+  const glm::vec3& north_lp = north_S_lp_.step(q6_inv * glm::vec3(0.0f, 1.0f, 0.0f), g);
+  if (!flags_.at_rest && settled) update_bias_motion(corr_E, east_lp, north_lp, dt_s);
+
+  // 5. Heading.
+  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, dt_s);
+  return true;
+}
+
+void ImuFilter::update_rest(const drivers::ImuSample& s, float dt_s) noexcept {
+  const glm::vec3 dg = s.gyr_radps - rest_gyr_lp_.step(s.gyr_radps, gain_rest_);
+  const glm::vec3 da = s.acc_mps2 - rest_acc_lp_.step(s.acc_mps2, gain_rest_);
+  const bool still = glm::dot(dg, dg) < p_.rest_gyr_th_radps * p_.rest_gyr_th_radps &&
+                     glm::dot(da, da) < p_.rest_acc_th_mps2 * p_.rest_acc_th_mps2;
+  rest_time_s_ = still ? rest_time_s_ + dt_s : 0.0f;
+  flags_.at_rest = rest_time_s_ >= p_.rest_min_s;
+
+  // Uncertainty grows back to sigma_init over bias_forget_s (temperature, ageing).
+  const float var_init = p_.bias_sigma_init_radps * p_.bias_sigma_init_radps;
+  bias_var_ = glm::min(bias_var_ + dt_s * var_init / p_.bias_forget_s, glm::vec3(var_init));
+  if (flags_.at_rest) {
+    // Kalman update per axis: at rest the raw gyro is bias plus white noise.
+    const float r = p_.gyr_noise_radps * p_.gyr_noise_radps;
+    const glm::vec3 k = bias_var_ / (bias_var_ + r);
+    bias_radps_ += k * (s.gyr_radps - bias_radps_);
+    bias_var_ *= 1.0f - k;
+    const float clip = p_.bias_clip_radps;
+    bias_radps_ = glm::clamp(bias_radps_, glm::vec3(-clip), glm::vec3(clip));
+  }
+  flags_.bias_converged = all_below(bias_var_, p_.bias_converged_radps);
+}
+
+void ImuFilter::update_bias_motion(const glm::vec3& corr_E, const glm::vec3& east_lp,
+                                   const glm::vec3& north_lp, float dt_s) noexcept {
+  // Measurement y = corr/dt = -h . (bias_true - bias) per earth axis, noise psd/dt.
+  const float r = p_.bias_motion_psd / dt_s;
+  const float inv_dt = 1.0f / dt_s;
+  for (int row = 0; row < 2; ++row) {
+    const glm::vec3& h = row == 0 ? east_lp : north_lp;
+    const float y = (row == 0 ? corr_E.x : corr_E.y) * inv_dt;
+    const glm::vec3 ph = bias_var_ * h;
+    const float inv_s = 1.0f / (glm::dot(ph, h) + r);
+    bias_radps_ -= ph * (y * inv_s);
+    bias_var_ -= ph * ph * inv_s;
+  }
+  const float clip = p_.bias_clip_radps;
+  bias_radps_ = glm::clamp(bias_radps_, glm::vec3(-clip), glm::vec3(clip));
+}
+
+void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
+  const glm::vec3 m = quat_6d() * mag_uT;  // field in the heading-free earth frame
+  const float h2 = m.x * m.x + m.y * m.y;
+  const float norm = std::sqrt(h2 + m.z * m.z);
+  if (!(norm > 1e-3f) || !std::isfinite(norm)) return;
+  const float hnorm = std::sqrt(h2);
+  const float dip = fast_atan2(-m.z, hnorm);  // positive when the field points down
+
+  // Disturbance: norm or dip away from the reference.
+  if (mag_ref_norm_ <= 0.0f) {
+    mag_ref_norm_ = mag_cand_norm_ = norm;
+    mag_ref_dip_ = mag_cand_dip_ = dip;
+  }
+  const bool matches_ref = std::fabs(norm - mag_ref_norm_) < p_.mag_norm_th * mag_ref_norm_ &&
+                           std::fabs(dip - mag_ref_dip_) < p_.mag_dip_th_rad;
+  const float g_ref = lp_gain(dt_s, p_.mag_ref_tau_s);
+  if (matches_ref) {
+    mag_ref_norm_ += g_ref * (norm - mag_ref_norm_);
+    mag_ref_dip_ += g_ref * (dip - mag_ref_dip_);
+    mag_disturbed_s_ = 0.0f;
+    mag_cand_norm_ = norm;
+    mag_cand_dip_ = dip;
+    mag_cand_time_s_ += dt_s;
+    if (mag_cand_time_s_ >= p_.mag_new_field_first_s) mag_ref_accepted_once_ = true;
+    flags_.mag_disturbed = false;
+  } else {
+    mag_disturbed_s_ += dt_s;
+    flags_.mag_disturbed = true;
+    // A new homogeneous field is accepted once it stays consistent while rotating (rotation
+    // exposes a field that moves with the sensor).
+    const bool matches_cand = std::fabs(norm - mag_cand_norm_) < p_.mag_norm_th * mag_cand_norm_ &&
+                              std::fabs(dip - mag_cand_dip_) < p_.mag_dip_th_rad;
+    if (matches_cand) {
+      mag_cand_norm_ += g_ref * (norm - mag_cand_norm_);
+      mag_cand_dip_ += g_ref * (dip - mag_cand_dip_);
+      if (glm::dot(last_rate_radps_, last_rate_radps_) >
+          p_.mag_new_field_min_rate_radps * p_.mag_new_field_min_rate_radps) {
+        mag_cand_time_s_ += dt_s;
+      }
+    } else {
+      mag_cand_norm_ = norm;
+      mag_cand_dip_ = dip;
+      mag_cand_time_s_ = 0.0f;
+    }
+    const float need = mag_ref_accepted_once_ ? p_.mag_new_field_s : p_.mag_new_field_first_s;
+    if (mag_cand_time_s_ >= need) {
+      mag_ref_norm_ = mag_cand_norm_;
+      mag_ref_dip_ = mag_cand_dip_;
+      mag_ref_accepted_once_ = true;
+      mag_disturbed_s_ = 0.0f;
+      flags_.mag_disturbed = false;
+    }
+  }
+  if (!(hnorm > 1e-3f)) return;
+
+  // Heading: rotate the horizontal field by the current delta, steer it onto north (+y).
+  if (!flags_.heading_from_mag) {
+    const float delta = std::atan2(m.x, m.y);  // once, at initialisation
+    head_c_ = std::cos(0.5f * delta);
+    head_s_ = std::sin(0.5f * delta);
+    flags_.heading_from_mag = true;
+    mag_samples_ = 1.0f;
+    return;
+  }
+  float k = dt_s / (p_.tau_mag_s + dt_s);
+  if (flags_.mag_disturbed) {
+    if (mag_disturbed_s_ < p_.mag_max_reject_s) return;
+    k *= p_.mag_reject_gain_factor;
+  }
+  mag_samples_ += 1.0f;
+  k = std::max(k, 1.0f / mag_samples_);  // running mean during start-up
+  const float cd = head_c_ * head_c_ - head_s_ * head_s_;
+  const float sd = 2.0f * head_c_ * head_s_;
+  const float mx = cd * m.x - sd * m.y;
+  const float my = sd * m.x + cd * m.y;
+  const float half = 0.5f * k * fast_atan2(mx, my);
+  const float c = head_c_ - head_s_ * half;
+  const float s = head_s_ + head_c_ * half;
+  const float inv = 1.0f / std::sqrt(c * c + s * s);
+  head_c_ = c * inv;
+  head_s_ = s * inv;
+}
+
+}  // namespace proprio::fusion
