@@ -1,0 +1,47 @@
+// Start-up sequences of the Valve IMU devices as data (docs/devices.md; the bytes are the ones
+// libsurvive sent in the captured sessions, shared/data/hid/valve-*/*-control.txt).
+// None of these devices needs a keep-alive: the IMU streams until the device is closed.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "proprio/drivers/protocol.hpp"
+
+namespace proprio::drivers::valve {
+
+// Feature 0x04: enable the sensors / streaming mode.
+inline constexpr std::array<std::uint8_t, 5> kEnableSensors{0x04, 0x00, 0x00, 0x00, 0x00};
+// Feature 0x07: lightcap report verbosity (HMDs were sent 03, the wired controller 02).
+inline constexpr std::array<std::uint8_t, 5> kLightcapModeHmd{0x07, 0x03, 0x00, 0x00, 0x00};
+inline constexpr std::array<std::uint8_t, 5> kLightcapModeController{0x07, 0x02, 0x00, 0x00, 0x00};
+// GET_FEATURE buffers: byte 0 is the report id, the size is the reply size.
+inline constexpr std::array<std::uint8_t, 64> kGetRange{0x01};
+inline constexpr std::array<std::uint8_t, 64> kGetConfigStart{0x10};
+inline constexpr std::array<std::uint8_t, 64> kGetConfigChunk{0x11};
+
+inline constexpr std::array<ControlStep, 5> kStartupHmd{{
+    {ControlKind::send_feature, kEnableSensors, 0, "enable IMU streaming (feature 0x04)"},
+    {ControlKind::send_feature, kLightcapModeHmd, 0, "set lightcap mode (feature 0x07 03)"},
+    {ControlKind::get_feature, kGetRange, 0, "read IMU ranges (feature 0x01)"},
+    {ControlKind::get_feature, kGetConfigStart, 0, "start config read (feature 0x10)"},
+    {ControlKind::get_feature, kGetConfigChunk, 0,
+     "read config chunk (feature 0x11; repeat until its length byte is 0)"},
+}};
+
+inline constexpr std::array<ControlStep, 5> kStartupController{{
+    {ControlKind::send_feature, kEnableSensors, 0, "enable IMU streaming (feature 0x04)"},
+    {ControlKind::send_feature, kLightcapModeController, 0, "set lightcap mode (feature 0x07 02)"},
+    {ControlKind::get_feature, kGetRange, 0, "read IMU ranges (feature 0x01)"},
+    {ControlKind::get_feature, kGetConfigStart, 0, "start config read (feature 0x10)"},
+    {ControlKind::get_feature, kGetConfigChunk, 0,
+     "read config chunk (feature 0x11; repeat until its length byte is 0)"},
+}};
+
+inline constexpr std::array<DeviceProtocol, 3> kProtocols{{
+    {"vive-hmd", kStartupHmd, {}, 0, 52},
+    {"index-hmd", kStartupHmd, {}, 0, 52},
+    {"index-controller", kStartupController, {}, 0, 52},
+}};
+
+}  // namespace proprio::drivers::valve

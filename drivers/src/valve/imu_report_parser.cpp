@@ -1,0 +1,171 @@
+#include <array>
+#include <utility>
+
+#include <glm/trigonometric.hpp>
+
+#include "proprio/drivers/valve/valve_imu.hpp"
+
+namespace proprio::drivers::valve {
+
+namespace {
+
+constexpr float kStandardGravity = 9.80665f;
+
+std::int16_t le16(const std::uint8_t* p) noexcept {
+  return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
+}
+std::uint32_t le32(const std::uint8_t* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+struct RawSlot {
+  std::int16_t acc[3];
+  std::int16_t gyr[3];
+  std::uint32_t ticks;
+  std::uint8_t seq;
+};
+
+RawSlot read_slot(const std::uint8_t* p) noexcept {
+  RawSlot s{};
+  for (int i = 0; i < 3; ++i) {
+    s.acc[i] = le16(p + 2 * i);
+    s.gyr[i] = le16(p + 6 + 2 * i);
+  }
+  s.ticks = le32(p + 12);
+  s.seq = p[16];
+  return s;
+}
+
+// Axis flips from Monado as devices.md quotes them (Vive: y,z negated; Index: x'=-y, y'=-x, z'=-z).
+constexpr std::array<VariantInfo, 3> kVariants{{
+    {Variant::vive_hmd, "vive-hmd", "HTC Vive HMD", 0x28de, 0x2000, 1, 1, 48'000, true, {0, 1, 2}, {1, -1, -1}},
+    {Variant::index_hmd, "index-hmd", "Valve Index HMD", 0x28de, 0x2300, 1, 1, 48'000, true, {1, 0, 2}, {-1, -1, -1}},
+    {Variant::index_controller, "index-controller", "Valve Index controller (USB cable)", 0x28de, 0x2300, 3,
+     2, 192'773, false, {0, 1, 2}, {1, 1, 1}},
+}};
+
+}  // namespace
+
+const VariantInfo* find_variant(std::string_view name) noexcept {
+  for (const auto& v : kVariants) {
+    if (v.name == name) return &v;
+  }
+  return nullptr;
+}
+
+const VariantInfo& variant_info(Variant v) noexcept { return kVariants[static_cast<std::size_t>(v)]; }
+
+float gyro_range_radps_for_code(std::uint8_t code) noexcept {
+  return glm::radians(static_cast<float>(250 << (code & 3)));
+}
+
+float accel_range_mps2_for_code(std::uint8_t code) noexcept {
+  return static_cast<float>(2 << (code & 3)) * kStandardGravity;
+}
+
+ImuCalibration default_calibration(Variant v) noexcept {
+  const VariantInfo& info = variant_info(v);
+  ImuCalibration cal;
+  cal.gyro_range_radps = gyro_range_radps_for_code(info.default_gyro_code);
+  cal.acc_range_mps2 = accel_range_mps2_for_code(info.default_accel_code);
+  return cal;
+}
+
+ImuReportParser::ImuReportParser(Variant variant, const ImuCalibration& calibration) noexcept
+    : variant_(variant), calibration_(calibration) {
+  acc_k_ = calibration_.acc_scale * (calibration_.acc_range_mps2 / 32768.0f);
+  gyr_k_ = calibration_.gyro_scale * (calibration_.gyro_range_radps / 32768.0f);
+}
+
+void ImuReportParser::reset() noexcept {
+  ticks_.reset();
+  first_report_seen_ = false;
+  stream_started_ = false;
+  newest_ticks_ = 0;
+  last_seq_ = 0;
+  seq64_ = 0;
+  stats_ = {};
+}
+
+ParseError ImuReportParser::parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept {
+  out.count = 0;
+  out.input = {};
+  ParseError error = ParseError::none;
+  if (report.empty()) {
+    error = ParseError::too_short;
+  } else if (report[0] != kImuReportId) {
+    error = ParseError::wrong_report_id;
+  } else if (report.size() < kImuReportSize) {
+    error = ParseError::too_short;
+  } else if (report.size() > kImuReportSize) {
+    error = ParseError::too_long;
+  }
+  if (error != ParseError::none) {
+    ++stats_.rejected;
+    return error;
+  }
+
+  RawSlot slots[kImuSlots];
+  for (std::size_t i = 0; i < kImuSlots; ++i) slots[i] = read_slot(report.data() + 1 + i * kImuSlotSize);
+  ++stats_.reports;
+
+  if (!first_report_seen_) {
+    first_report_seen_ = true;
+    // Count distinct samples in the stale ring (repeats within a report are possible).
+    std::uint64_t distinct = 0;
+    for (std::size_t i = 0; i < kImuSlots; ++i) {
+      bool seen = false;
+      for (std::size_t j = 0; j < i; ++j) seen = seen || (slots[j].seq == slots[i].seq && slots[j].ticks == slots[i].ticks);
+      distinct += seen ? 0 : 1;
+    }
+    stats_.stale += distinct;
+    return ParseError::none;
+  }
+
+  // Unwrap every slot against the newest accepted tick (or the first slot when starting), then
+  // visit them oldest first: the ring order is not the time order.
+  TickUnwrapper ticks = ticks_;
+  if (!ticks.started()) ticks.update_ticks(slots[0].ticks);
+  std::int64_t t[kImuSlots];
+  for (std::size_t i = 0; i < kImuSlots; ++i) t[i] = ticks.peek_ticks(slots[i].ticks);
+  std::size_t order[kImuSlots] = {0, 1, 2};
+  for (std::size_t i = 1; i < kImuSlots; ++i) {
+    for (std::size_t j = i; j > 0 && t[order[j]] < t[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
+  }
+
+  for (std::size_t k = 0; k < kImuSlots; ++k) {
+    const std::size_t i = order[k];
+    if (stream_started_ && t[i] <= newest_ticks_) {
+      ++stats_.duplicates;
+      continue;
+    }
+    const RawSlot& s = slots[i];
+    if (stream_started_) {
+      // Forward step of the 8-bit sequence; ticks already said this sample is newer.
+      const auto step = static_cast<std::uint8_t>(s.seq - last_seq_);
+      const std::uint64_t forward = step == 0 ? 1 : step;
+      stats_.lost += forward - 1;
+      seq64_ += forward;
+    } else {
+      seq64_ = s.seq;
+    }
+    stream_started_ = true;
+    newest_ticks_ = t[i];
+    last_seq_ = s.seq;
+    ticks.update_ticks(s.ticks);
+
+    ImuSample& sample = out.samples[out.count++];
+    sample.t_ns = ticks_to_ns(t[i], ticks.period());
+    sample.seq = seq64_;
+    sample.acc_mps2 = glm::vec3(s.acc[0], s.acc[1], s.acc[2]) * acc_k_ - calibration_.acc_bias_mps2;
+    sample.gyr_radps = glm::vec3(s.gyr[0], s.gyr[1], s.gyr[2]) * gyr_k_ - calibration_.gyro_bias_radps;
+    sample.mag_uT = glm::vec3(0.0f);
+    sample.has_mag = false;
+  }
+  ticks_ = ticks;
+  stats_.samples += out.count;
+  return ParseError::none;
+}
+
+}  // namespace proprio::drivers::valve
