@@ -1,0 +1,61 @@
+// FakeRig: one fake person (a MotionSource) wearing an Index HMD, an Index controller in
+// the right hand and a PS Move ZCM1 in the left (or a second Index controller), plus the
+// 90 Hz tracking channel. Deterministic for a seed; paced in real time, scaled, or as fast
+// as possible. What `propriod --fake` opens instead of hidraw devices.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "proprio/drivers/device.hpp"
+#include "proprio/drivers/fake/device_streams.hpp"
+#include "proprio/drivers/fake/fake_transport.hpp"
+#include "proprio/drivers/fake/tracking.hpp"
+#include "proprio/drivers/parser_factory.hpp"
+
+namespace proprio::drivers::fake {
+
+struct FakeRigOptions {
+  std::uint64_t seed = 1;
+  double speed = 1.0;   // real-time factor; 0 = as fast as possible
+  bool noise = true;
+  bool left_psmove = true;  // false: the left hand is a second Index controller
+  bool stale_first_report = true;
+  EarthField field{};
+  TrackingNoise tracking{};
+};
+
+struct FakeDeviceSpec {
+  DeviceIdentity identity;       // name = parser name, path "fake:<role>"
+  DeviceCapabilities capabilities;
+  ImuModel model;
+  ParserConfig parser_config;    // what make_parser needs (range report, config JSON)
+};
+
+class FakeRig {
+ public:
+  FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& options);
+
+  [[nodiscard]] const MotionSource& motion() const noexcept { return *motion_; }
+  [[nodiscard]] const FakeRigOptions& options() const noexcept { return options_; }
+  // head, left_hand or right_hand; nullptr for other roles.
+  [[nodiscard]] const FakeDeviceSpec* device(DeviceRole role) const noexcept;
+
+  // Opens a device: a transport streaming its reports from motion time 0, answering the
+  // feature reports the real start-up reads (range report 0x01, config 0x10/0x11).
+  [[nodiscard]] std::unique_ptr<FakeHidTransport> open(DeviceRole role) const;
+
+  // Tracking poses of the three devices at the n-th 90 Hz tick; false past the motion's end.
+  bool tracking(std::uint64_t n, std::array<TrackedPose, 3>& out);
+
+ private:
+  std::unique_ptr<MotionSource> motion_;
+  FakeRigOptions options_;
+  std::array<FakeDeviceSpec, 3> devices_;
+  std::mt19937_64 tracking_rng_;
+};
+
+}  // namespace proprio::drivers::fake

@@ -1,0 +1,111 @@
+#include "proprio/drivers/fake/fake_rig.hpp"
+
+#include "proprio/drivers/sony/psmove_layout.hpp"
+
+namespace proprio::drivers::fake {
+
+namespace {
+
+constexpr std::uint64_t kSeedMix = 0x9E3779B97F4A7C15ull;  // golden-ratio stream splitter
+
+std::size_t slot(DeviceRole role) {
+  switch (role) {
+    case DeviceRole::head: return 0;
+    case DeviceRole::left_hand: return 1;
+    case DeviceRole::right_hand: return 2;
+    default: return 3;
+  }
+}
+
+BodyPart part(DeviceRole role) {
+  return role == DeviceRole::left_hand ? BodyPart::left_hand
+         : role == DeviceRole::right_hand ? BodyPart::right_hand
+                                          : BodyPart::head;
+}
+
+FakeDeviceSpec index_device(DeviceRole role, const ImuModel& model, std::string_view name, std::string_view product,
+                            std::string_view device_class, const std::string& serial) {
+  FakeDeviceSpec d;
+  d.identity = {std::string(name), std::string(product), 0x28de, 0x2300, Bus::usb, 0, serial,
+                "fake:" + std::string(role == DeviceRole::head ? "head" : role == DeviceRole::left_hand ? "left" : "right"),
+                role};
+  d.capabilities = {model.rate_hz, model.acc.range(), model.gyr.range(), false, true, role != DeviceRole::head};
+  d.model = model;
+  d.parser_config.config_json = index_config_json(model, device_class, serial);
+  d.parser_config.feature_reports.push_back(index_range_report(model));
+  return d;
+}
+
+}  // namespace
+
+FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& options)
+    : motion_(std::move(motion)), options_(options), tracking_rng_(options.seed * kSeedMix + 3) {
+  devices_[0] = index_device(DeviceRole::head, index_hmd_model(), "index-hmd", "Valve Index HMD (fake)", "hmd",
+                             "FAKE-HMD-" + std::to_string(options.seed));
+  devices_[2] = index_device(DeviceRole::right_hand, index_controller_model(), "index-controller",
+                             "Valve Index controller (fake)", "controller", "FAKE-RIGHT-" + std::to_string(options.seed));
+  if (options.left_psmove) {
+    FakeDeviceSpec& d = devices_[1];
+    d.model = psmove_zcm1_model();
+    d.identity = {"psmove-zcm1", "PlayStation Move ZCM1 (fake)", 0x054c, 0x03d5, Bus::bluetooth, -1,
+                  "fa:ce:00:00:00:" + std::to_string(options.seed % 100), "fake:left", DeviceRole::left_hand};
+    d.capabilities = {d.model.rate_hz, d.model.acc.range(), d.model.gyr.range(), true, true, true};
+  } else {
+    devices_[1] = index_device(DeviceRole::left_hand, index_controller_model(), "index-controller",
+                               "Valve Index controller (fake)", "controller", "FAKE-LEFT-" + std::to_string(options.seed));
+  }
+}
+
+const FakeDeviceSpec* FakeRig::device(DeviceRole role) const noexcept {
+  const std::size_t i = slot(role);
+  return i < devices_.size() ? &devices_[i] : nullptr;
+}
+
+std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
+  const FakeDeviceSpec* d = device(role);
+  if (d == nullptr) return nullptr;
+  StreamOptions so;
+  so.seed = options_.seed * kSeedMix + slot(role);
+  so.noise = options_.noise;
+  so.stale_first_report = options_.stale_first_report;
+  so.field = options_.field;
+  std::unique_ptr<ReportSource> source;
+  if (d->identity.name == "psmove-zcm1") {
+    source = std::make_unique<PsMoveReportSource>(*motion_, part(role), d->model, so);
+  } else {
+    IndexStreamConfig stream;
+    std::mt19937_64 rng(so.seed ^ 0x5eed);
+    stream.first_ticks = static_cast<std::uint32_t>(rng());  // the counter is anywhere in its 89 s cycle
+    stream.first_seq = static_cast<std::uint8_t>(rng());
+    stream.first_slot = static_cast<std::uint8_t>(rng() % 3);
+    if (role != DeviceRole::head) {
+      stream.ticks_per_sample = 192'773;
+      stream.samples_per_report = {1, 1, 1, 1};
+    }
+    source = std::make_unique<IndexReportSource>(*motion_, part(role), d->model, stream, so);
+  }
+  FakeTransportOptions to;
+  to.pacing = options_.speed > 0.0 ? Pacing::real_time : Pacing::as_fast_as_possible;
+  to.speed = options_.speed > 0.0 ? options_.speed : 1.0;
+  auto t = std::make_unique<FakeHidTransport>(d->identity, std::move(source), to);
+  if (d->identity.name != "psmove-zcm1") {
+    t->set_feature_replies(0x01, {d->parser_config.feature_reports.front()});
+    auto chunks = index_config_chunks(d->parser_config.config_json);
+    t->set_feature_replies(0x10, {chunks.front()});
+    chunks.erase(chunks.begin());
+    t->set_feature_replies(0x11, std::move(chunks));
+  }
+  return t;
+}
+
+bool FakeRig::tracking(std::uint64_t n, std::array<TrackedPose, 3>& out) {
+  TrackingJob job;
+  job.motion = motion_.get();
+  job.t_ns = static_cast<std::int64_t>(n) * kTrackingPeriodNs;
+  job.noise = options_.tracking;
+  job.rng = options_.noise ? &tracking_rng_ : nullptr;
+  job.out = &out;
+  return job.Run();
+}
+
+}  // namespace proprio::drivers::fake
