@@ -195,7 +195,7 @@ void ConfigureFromClip(const SparseClip& clip, BodySolverConfig& config, BodyPro
 void WriteJointHeader(std::FILE* out) {
   std::fprintf(out, "frame,time_s");
   for (const auto& j : kScoredJoints) std::fprintf(out, ",%s_x,%s_y,%s_z", j.name, j.name, j.name);
-  std::fprintf(out, ",state,confidence,gait,l_planted,r_planted\n");
+  std::fprintf(out, ",state,confidence,gait,l_planted,r_planted,heading_deg,lean_share\n");
 }
 
 void WriteJointRow(std::FILE* out, int frame, double time_s, const BodyOutput& body,
@@ -206,9 +206,10 @@ void WriteJointRow(std::FILE* out, int frame, double time_s, const BodyOutput& b
     std::fprintf(out, ",%.6f,%.6f,%.6f", static_cast<double>(p.x), static_cast<double>(p.y),
                  static_cast<double>(p.z));
   }
-  std::fprintf(out, ",%s,%.3f,%d,%d,%d\n", PostureName(body.posture),
+  std::fprintf(out, ",%s,%.3f,%d,%d,%d,%.1f,%.2f\n", PostureName(body.posture),
                static_cast<double>(body.posture_confidence), static_cast<int>(diag.gait),
-               diag.foot_planted[0] ? 1 : 0, diag.foot_planted[1] ? 1 : 0);
+               diag.foot_planted[0] ? 1 : 0, diag.foot_planted[1] ? 1 : 0,
+               static_cast<double>(diag.heading_rad) * 57.29578, static_cast<double>(diag.lean_share));
 }
 
 }  // namespace proprio::ik::io

@@ -14,17 +14,25 @@ float SmoothStep(float s) noexcept { return s * s * (3.0f - 2.0f * s); }
 }  // namespace
 
 bool FootStepper::Validate(const StepperInput& in) const noexcept {
-  return std::isfinite(in.pelvis_m.x + in.pelvis_m.y + in.pelvis_m.z + in.heading_rad) &&
+  return std::isfinite(in.balance_m.x + in.balance_m.y + in.balance_m.z + in.heading_rad) &&
+         std::isfinite(in.velocity_mps.x + in.velocity_mps.y + in.velocity_mps.z) &&
          in.ankle_height_m >= 0.0f && in.scale > 0.1f && in.scale < 3.0f;
 }
 
 glm::vec3 FootStepper::Spot(int foot, const StepperInput& in) const noexcept {
   const float side = foot == 0 ? -1.0f : 1.0f;
   const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
-  glm::vec3 spot = Flat(in.pelvis_m) + right * (side * p_.stance_half_width_m * in.scale) +
+  const glm::vec3 fwd{-std::sin(in.heading_rad), 0.0f, -std::cos(in.heading_rad)};
+  glm::vec3 spot = Flat(in.balance_m) + right * (side * p_.stance_half_width_m * in.scale) -
+                   fwd * (p_.ankle_behind_m * in.scale) +
                    Flat(velocity_mps_) * p_.lead_time_s;
   spot.y = in.ankle_height_m;
   return spot;
+}
+
+glm::vec3 FootStepper::SupportCentre(float heading_rad, float scale) const noexcept {
+  const glm::vec3 fwd{-std::sin(heading_rad), 0.0f, -std::cos(heading_rad)};
+  return Flat(0.5f * (feet_[0].ankle_m + feet_[1].ankle_m)) + fwd * (p_.ankle_behind_m * scale);
 }
 
 void FootStepper::Initialise(const StepperInput& in) noexcept {
@@ -34,7 +42,6 @@ void FootStepper::Initialise(const StepperInput& in) noexcept {
     foot.ankle_m = Spot(f, in);
     foot.yaw_rad = in.heading_rad;
   }
-  last_pelvis_m_ = in.pelvis_m;
   velocity_mps_ = glm::vec3(0.0f);
   last_t_ns_ = in.t_ns;
   initialised_ = true;
@@ -47,12 +54,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
                          ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
                          : 0.0f;
   last_t_ns_ = in.t_ns;
-  if (dt_s > 0.0f) {
-    const glm::vec3 v = Flat(in.pelvis_m - last_pelvis_m_) / dt_s;
-    const float a = dt_s / (p_.velocity_smoothing_s + dt_s);
-    velocity_mps_ += a * (v - velocity_mps_);
-  }
-  last_pelvis_m_ = in.pelvis_m;
+  velocity_mps_ = Flat(in.velocity_mps);
   const float speed = glm::length(velocity_mps_);
   const bool walking = speed > p_.walk_speed_mps * in.scale;
 
@@ -76,9 +78,9 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
 
   // Start a step: only from double support, the foot that is worst off first.
   if (!any_swing) {
-    const glm::vec3 mid = 0.5f * (feet_[0].ankle_m + feet_[1].ankle_m);
+    const glm::vec3 mid = SupportCentre(in.heading_rad, in.scale);
     const bool outside_support =
-        glm::length(Flat(in.pelvis_m) - Flat(mid)) > p_.support_radius_m * in.scale;
+        glm::length(Flat(in.balance_m) - Flat(mid)) > p_.support_radius_m * in.scale;
     const float threshold = (walking ? p_.walk_threshold_m : p_.step_threshold_m) * in.scale;
     int pick = -1;
     float worst = 0.0f;
@@ -112,7 +114,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     out.planted[f] = feet_[f].planted;
   }
   out.gait = walking ? GaitState::walk : (any_swing ? GaitState::step : GaitState::idle);
-  out.support_centre_m = Flat(0.5f * (feet_[0].ankle_m + feet_[1].ankle_m));
+  out.support_centre_m = SupportCentre(in.heading_rad, in.scale);
   return true;
 }
 

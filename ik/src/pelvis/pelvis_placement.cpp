@@ -11,12 +11,6 @@ namespace proprio::ik {
 namespace {
 glm::vec3 Flat(const glm::vec3& v) noexcept { return {v.x, 0.0f, v.z}; }
 
-// Pelvis at horizontal position `xz` whose distance to the neck is the trunk length.
-glm::vec3 BelowNeck(const glm::vec3& neck, const glm::vec3& xz, float trunk) noexcept {
-  const float h2 = glm::dot(Flat(neck - xz), Flat(neck - xz));
-  const float dy = std::sqrt(std::max(trunk * trunk - h2, 0.0f));
-  return {xz.x, neck.y - dy, xz.z};
-}
 }  // namespace
 
 PelvisOutput PlacePelvis(const PelvisParams& p, const PelvisInput& in) noexcept {
@@ -24,35 +18,39 @@ PelvisOutput PlacePelvis(const PelvisParams& p, const PelvisInput& in) noexcept 
   const float L = std::max(in.trunk_length_m, 0.05f);
   const float P0 = in.standing_pelvis_height_m;
   const glm::vec3 fwd{-std::sin(in.heading_rad), 0.0f, -std::cos(in.heading_rad)};
-  const float drop = std::clamp(P0 + L - in.neck_m.y, 0.0f, L);  // how far the neck came down
-  // Neck offset from the feet, along the heading (lean moves it forward).
-  const glm::vec3 off = Flat(in.neck_m - in.support_centre_m);
-  const float ahead = std::max(glm::dot(off, fwd), 0.0f);
-  // A pure hip pivot with straight legs would put the neck this far ahead for this drop.
-  const float lean_ahead = std::sqrt(std::max(L * L - (L - drop) * (L - drop), 0.0f));
-  float share = lean_ahead > 0.02f ? std::clamp(ahead / lean_ahead, 0.0f, 1.0f) : 0.0f;
+  const glm::vec3 neck_xz = Flat(in.neck_m);
+  const glm::vec3 support = Flat(in.support_centre_m);
+  // The upper body leans towards the neck; the hips go the other way for balance.
+  const glm::vec3 dir = SafeNormalize(neck_xz - support, fwd);
+  float back = p.crouch_back_shift;
   const float c = std::clamp(in.posture_confidence, 0.0f, 1.0f) * p.classifier_weight;
-  if (in.posture == Posture::lean) share += (1.0f - share) * c;
-  if (in.posture == Posture::crouch) share -= share * c;
-
-  // Lean: the pelvis stays at standing height, the trunk pivots forward over it.
-  const glm::vec3 lean_xz = Flat(in.neck_m) - fwd * lean_ahead;
-  glm::vec3 lean_pelvis{lean_xz.x, std::min(P0, in.neck_m.y), lean_xz.z};
-  if (drop < 1e-4f) lean_pelvis = BelowNeck(in.neck_m, Flat(in.neck_m), L);
-
-  // Crouch: the pelvis drops and moves back over the heels; iterate the coupling.
-  glm::vec3 crouch = BelowNeck(in.neck_m, Flat(in.neck_m), L);
+  if (in.posture == Posture::crouch) back *= 1.0f + c;
+  if (in.posture == Posture::lean) back *= 1.0f - c;
+  const float max_h = L * std::sin(p.max_trunk_tilt_rad);
+  glm::vec3 pelvis{support.x, P0, support.z};
+  float share = 1.0f;  // of the neck's drop explained by bending at the hips
   for (int it = 0; it < 4; ++it) {
-    const float d = std::max(P0 - crouch.y, 0.0f);
-    glm::vec3 xz = Flat(in.neck_m) - fwd * (p.crouch_back_shift * d);
-    const glm::vec3 h = Flat(in.neck_m) - xz;
-    const float hl = glm::length(h);
-    const float max_h = L * std::sin(p.max_trunk_tilt_rad);
-    if (hl > max_h) xz = Flat(in.neck_m) - h * (max_h / hl);
-    crouch = BelowNeck(in.neck_m, xz, L);
+    const float drop = std::max(P0 - pelvis.y, 0.0f);
+    glm::vec3 xz = support - dir * (back * drop);
+    glm::vec3 h = neck_xz - xz;
+    float hl = glm::length(h);
+    if (hl > max_h) {
+      xz = neck_xz - h * (max_h / hl);
+      hl = max_h;
+    }
+    float y = in.neck_m.y - std::sqrt(std::max(L * L - hl * hl, 0.0f));
+    if (y > P0) {
+      // Legs cannot get longer: the trunk pivots at the hips instead (a lean), or the
+      // whole body rises off the floor when even an upright trunk is too short (a jump).
+      y = std::max(P0, in.neck_m.y - L);
+      const float hp = std::sqrt(std::max(L * L - (in.neck_m.y - y) * (in.neck_m.y - y), 0.0f));
+      xz = neck_xz - SafeNormalize(h, dir) * hp;
+    }
+    pelvis = {xz.x, y, xz.z};
   }
-
-  out.pelvis_m = lean_pelvis * share + crouch * (1.0f - share);
+  const float neck_drop = std::max(P0 + L - in.neck_m.y, 0.0f);
+  if (neck_drop > 1e-3f) share = std::clamp(1.0f - (P0 - pelvis.y) / neck_drop, 0.0f, 1.0f);
+  out.pelvis_m = pelvis;
   out.lean_share = share;
   out.drop_m = P0 - out.pelvis_m.y;
   const glm::vec3 trunk = in.neck_m - out.pelvis_m;

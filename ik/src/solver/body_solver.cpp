@@ -119,12 +119,15 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   const glm::vec3 fwd = q_yaw * glm::vec3(0.0f, 0.0f, -1.0f);
   const glm::vec3 right = q_yaw * glm::vec3(1.0f, 0.0f, 0.0f);
 
-  // 4. Posture, in the body frame (origin: support centre, x forward, y up, z right).
+  // 4. Posture, in the body frame (origin: between the feet, x forward, y up, z right).
+  const float scale = b.height_m / 1.75f;
+  const bool feet_known = has_last_ && stepper_.initialised();
+  const glm::vec3 support = feet_known ? stepper_.SupportCentre(heading, scale) : Flat(neck);
   const std::array<FootState, 2>& feet = stepper_.feet();
-  const glm::vec3 support = has_last_ ? Flat(0.5f * (feet[0].ankle_m + feet[1].ankle_m)) : Flat(head);
+  const glm::vec3 feet_mid = feet_known ? Flat(0.5f * (feet[0].ankle_m + feet[1].ankle_m)) : Flat(neck);
   const glm::quat q_world_body = q_yaw * glm::angleAxis(kHalfPi, up);
   const auto to_body = [&](const glm::vec3& p) {
-    const glm::vec3 d = p - support;
+    const glm::vec3 d = p - feet_mid;
     return glm::vec3(glm::dot(d, fwd), p.y, glm::dot(d, right));
   };
   PostureInput pi;
@@ -198,10 +201,27 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   // 8. Feet: planted unless the stepper moves one; 9. legs: two-bone IK, knee over the toes.
   StepperInput si;
   si.t_ns = in.t_ns;
-  si.pelvis_m = pelvis;
+  // Balance point: an upright body stands over its pelvis; a bent one over its feet, so
+  // crouching and leaning never walk the feet (unless the neck gets out of reach).
+  const float cos_lo = 0.82f, cos_hi = 0.97f;  // trunk tilts of ~35 and ~14 deg
+  float upright = std::clamp((neck.y - (b.pelvis_height_m + trunk * cos_lo)) / (trunk * (cos_hi - cos_lo)), 0.0f, 1.0f);
+  const glm::vec3 reach = Flat(neck) - support;
+  const float reach_m = glm::length(reach);
+  glm::vec3 balance = support + reach * upright;
+  if (reach_m > trunk) balance += reach * ((reach_m - trunk) / reach_m);  // out of reach
+  // Travel: the neck's smoothed horizontal velocity, only while upright.
+  if (has_last_ && in.t_ns > last_t_ns_) {
+    const float dt_s = std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f);
+    const glm::vec3 v = Flat(neck - last_neck_m_) / dt_s;
+    neck_velocity_mps_ += (dt_s / (cfg_.travel_smoothing_s + dt_s)) * (v - neck_velocity_mps_);
+  } else if (!has_last_) {
+    neck_velocity_mps_ = glm::vec3(0.0f);
+  }
+  si.balance_m = balance;
+  si.velocity_mps = neck_velocity_mps_ * upright;
   si.heading_rad = heading;
   si.ankle_height_m = b.ankle_height_m;
-  si.scale = b.height_m / 1.75f;
+  si.scale = scale;
   StepperOutput so;
   stepper_.Run(si, so);
   std::array<glm::vec3, kBoneCount> p{};
@@ -267,6 +287,8 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   diag_.heading_rad = heading;
   diag_.lean_share = po.lean_share;
   last_pelvis_m_ = pelvis;
+  last_neck_m_ = neck;
+  last_t_ns_ = in.t_ns;
   has_last_ = true;
   return true;
 }

@@ -31,6 +31,7 @@ struct BodySolverConfig {
   TPoseParams tpose{};
   float spine_bend_limit_rad = 0.45f;  // per spine joint
   float chest_twist_share = 0.3f;      // of the head's and hands' yaw off the pelvis
+  float travel_smoothing_s = 0.12f;    // low-pass of the body's travel velocity
 };
 
 // Extra per-frame diagnostics (not published in the shm frame).
@@ -71,6 +72,9 @@ class BodySolver {
   std::array<ArmSolver, 2> arms_;
   std::array<glm::vec3, 5> spine_m_{};  // hips, spine, chest, upperChest, neck (warm start)
   glm::vec3 last_pelvis_m_{0.0f};
+  glm::vec3 last_neck_m_{0.0f};
+  glm::vec3 neck_velocity_mps_{0.0f};
+  std::int64_t last_t_ns_ = 0;
   PostureOutput posture_{};
   BodyDiagnostics diag_{};
   bool has_last_ = false;

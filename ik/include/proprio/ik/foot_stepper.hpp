@@ -1,5 +1,5 @@
 // Feet on the floor: planted feet never slide; a step state machine (idle, step, walk)
-// moves one foot at a time when the pelvis leaves the support region, when the foot is
+// moves one foot at a time when the balance point leaves the support region, when the foot is
 // far from where it belongs under the body, or when the body has turned past a threshold.
 #pragma once
 
@@ -14,15 +14,15 @@ enum class GaitState : std::uint8_t { idle = 0, step = 1, walk = 2 };
 
 struct StepperParams {
   float stance_half_width_m = 0.10f;  // lateral ankle offset from the pelvis line
+  float ankle_behind_m = 0.05f;       // ankle joints sit behind the balance point
   float step_threshold_m = 0.14f;     // foot this far from its spot -> step
   float walk_threshold_m = 0.05f;     // smaller threshold while walking (keep the rhythm)
-  float support_radius_m = 0.16f;     // pelvis this far from the feet midpoint -> step
+  float support_radius_m = 0.16f;     // balance point this far from the feet centre -> step
   float turn_threshold_rad = 0.52f;   // foot yaw this far from the heading -> step (30 deg)
   float swing_time_s = 0.36f;
   float lift_m = 0.06f;               // ankle lift at mid-swing
-  float walk_speed_mps = 0.35f;       // pelvis speed above which the gait is `walk`
-  float lead_time_s = 0.30f;          // place the swing foot where the pelvis is going
-  float velocity_smoothing_s = 0.12f;
+  float walk_speed_mps = 0.35f;       // balance-point speed above which the gait is `walk`
+  float lead_time_s = 0.30f;          // place the swing foot where the body is going
 };
 
 struct FootState {
@@ -37,7 +37,11 @@ struct FootState {
 
 struct StepperInput {
   std::int64_t t_ns = 0;
-  glm::vec3 pelvis_m{0.0f};  // hips joint (world)
+  // Where the body's weight is over the floor: the pelvis of an upright body; while bent
+  // (crouch, lean) the solver holds it over the feet so bending never walks the feet.
+  glm::vec3 balance_m{0.0f};
+  // Horizontal travel of the body (smoothed; zero while bent, where the feet stay put).
+  glm::vec3 velocity_mps{0.0f};
   float heading_rad = 0.0f;  // pelvis heading
   float ankle_height_m = 0.08f;  // ankle joint above the floor when planted
   float scale = 1.0f;            // body height / 1.75 m: thresholds scale with the body
@@ -48,7 +52,7 @@ struct StepperOutput {
   std::array<float, 2> foot_yaw_rad{};
   std::array<bool, 2> planted{};
   GaitState gait = GaitState::idle;
-  glm::vec3 support_centre_m{0.0f};  // feet midpoint on the floor (y = 0)
+  glm::vec3 support_centre_m{0.0f};  // balance point the feet support (floor, y = 0)
 };
 
 class FootStepper {
@@ -58,6 +62,9 @@ class FootStepper {
   bool Run(const StepperInput& in, StepperOutput& out) noexcept;  // false: output untouched
   void Reset() noexcept { initialised_ = false; }
   [[nodiscard]] const std::array<FootState, 2>& feet() const noexcept { return feet_; }
+  // The point the current feet support (floor), i.e. where an upright pelvis would stand.
+  [[nodiscard]] glm::vec3 SupportCentre(float heading_rad, float scale) const noexcept;
+  [[nodiscard]] bool initialised() const noexcept { return initialised_; }
 
  private:
   [[nodiscard]] glm::vec3 Spot(int foot, const StepperInput& in) const noexcept;
@@ -65,7 +72,6 @@ class FootStepper {
 
   StepperParams p_;
   std::array<FootState, 2> feet_{};
-  glm::vec3 last_pelvis_m_{0.0f};
   glm::vec3 velocity_mps_{0.0f};
   std::int64_t last_t_ns_ = 0;
   int last_swung_ = 1;

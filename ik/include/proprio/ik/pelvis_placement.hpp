@@ -1,8 +1,8 @@
-// Pelvis position and hip angle from the neck and the posture. With the feet planted, a
-// lowered neck is explained by two motions: a lean (pivot at the hips, legs straight, the
-// neck moves forward of the feet) or a crouch (knees bend, the pelvis drops and shifts
-// back over the heels). The neck's forward offset from the support centre says how much
-// of each; the classifier's state nudges the mix.
+// Pelvis position and hip angle from the neck, the planted feet and the posture. The hips
+// stay over the support centre and, as they drop, move back away from the leaning upper
+// body (for balance); the trunk keeps its length. When that would need longer legs, the
+// trunk pivots at the hips instead (a lean); when even an upright trunk cannot reach, the
+// body rises (a jump). A crouch/lean state from the classifier scales the back shift.
 #pragma once
 
 #include <glm/gtc/quaternion.hpp>
@@ -13,7 +13,7 @@
 namespace proprio::ik {
 
 struct PelvisParams {
-  float crouch_back_shift = 0.45f;  // pelvis moves back by this x its drop when crouching
+  float crouch_back_shift = 0.40f;  // pelvis moves back by this x its drop
   float classifier_weight = 0.35f;  // how far a confident posture state moves the mix
   float hip_tilt_share = 0.45f;     // share of the trunk tilt taken by the pelvis
   float max_trunk_tilt_rad = 1.3f;
@@ -21,7 +21,7 @@ struct PelvisParams {
 
 struct PelvisInput {
   glm::vec3 neck_m{0.0f};            // world
-  glm::vec3 support_centre_m{0.0f};  // feet midpoint on the floor
+  glm::vec3 support_centre_m{0.0f};  // where the standing pelvis sits over the feet (floor)
   float heading_rad = 0.0f;
   float standing_pelvis_height_m = 1.0f;
   float trunk_length_m = 0.5f;       // pelvis -> neck, standing
@@ -32,7 +32,7 @@ struct PelvisInput {
 struct PelvisOutput {
   glm::vec3 pelvis_m{0.0f};
   glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  // heading plus the hip tilt
-  float lean_share = 0.0f;  // 0 = all crouch, 1 = all lean (of the neck's drop)
+  float lean_share = 0.0f;  // of the neck's drop explained by the hips (1) vs knees (0)
   float drop_m = 0.0f;      // standing pelvis height - pelvis height
   float trunk_tilt_rad = 0.0f;
 };
