@@ -1,12 +1,21 @@
-// Family factory for the razer parsers (owned by the razer parser work; nullptr until written).
+// Family factory for the Razer Hydra (documented layout only; see hydra.hpp).
 #include "../families.hpp"
+#include "proprio/drivers/razer/hydra.hpp"
+#include "proprio/drivers/razer/hydra_protocol.hpp"
 
 namespace proprio::drivers::detail {
 
-std::unique_ptr<ImuParser> make_razer_parser(std::string_view, const ParserConfig&, std::string&) {
-  return nullptr;
+std::unique_ptr<ImuParser> make_razer_parser(std::string_view name, const ParserConfig& config, std::string& error) {
+  if (name != "hydra") return nullptr;
+  if (!config.config_json.empty() || !config.feature_reports.empty()) {
+    error = "the Hydra parser takes no calibration (it reports absolute poses)";
+    return nullptr;
+  }
+  return std::make_unique<razer::HydraParser>();
 }
 
-const DeviceProtocol* find_razer_protocol(std::string_view) noexcept { return nullptr; }
+const DeviceProtocol* find_razer_protocol(std::string_view name) noexcept {
+  return name == razer::kProtocol.name ? &razer::kProtocol : nullptr;
+}
 
 }  // namespace proprio::drivers::detail
