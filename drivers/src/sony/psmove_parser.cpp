@@ -32,14 +32,24 @@ void to_si(const std::uint8_t* acc, const std::uint8_t* gyr, bool offset_binary,
 
 }  // namespace
 
+namespace {
+std::int64_t nominal_report_ticks(PsMoveModel model) noexcept {
+  const std::int64_t ns = model == PsMoveModel::zcm1 ? psmove::kNominalReportNsZcm1 : psmove::kNominalReportNsZcm2;
+  return ns * psmove::kTickPeriod.ticks_den / psmove::kTickPeriod.ns_num;
+}
+}  // namespace
+
 PsMoveParser::PsMoveParser(PsMoveModel model) noexcept
-    : model_(model), calibration_(psmove_nominal_calibration(model)), assembler_(model) {}
+    : model_(model), calibration_(psmove_nominal_calibration(model)), assembler_(model),
+      nominal_report_ticks_(nominal_report_ticks(model)) {}
 
 PsMoveParser::PsMoveParser(PsMoveModel model, const PsMoveImuCalibration& calibration) noexcept
-    : model_(model), calibration_(calibration), has_device_calibration_(true), assembler_(model) {}
+    : model_(model), calibration_(calibration), has_device_calibration_(true), assembler_(model),
+      nominal_report_ticks_(nominal_report_ticks(model)) {}
 
 void PsMoveParser::reset() noexcept {
-  clock_.reset();
+  started_ = false;
+  newest_ticks_ = 0;
   newest_ns_ = 0;
   half_frame_ns_ = psmove::kNominalHalfFrameNs;
   seq_.reset();
@@ -89,21 +99,40 @@ ParseError PsMoveParser::parse(std::span<const std::uint8_t> report, ParsedRepor
   const std::uint16_t raw_ticks =
       zcm1 ? static_cast<std::uint16_t>((r[psmove::kTimestampHigh] << 8) | r[psmove::kTimestampLow])
            : static_cast<std::uint16_t>((r[psmove::kZcm2TimestampHigh] << 8) | r[psmove::kZcm2TimestampLow]);
-  const std::int64_t t_ns = ticks_to_ns(clock_.peek_ticks(raw_ticks), psmove::kTickPeriod);
   const std::uint64_t per_report = zcm1 ? 2 : 1;
   ++stats_.reports;
-  if (clock_.started() && t_ns <= newest_ns_) {
-    stats_.duplicates += per_report;
-    return ParseError::none;
+
+  // The 16-bit timestamp wraps every ~65 ms, i.e. within a few lost reports. The sequence
+  // number says how many reports passed, so pick the number of wraps that brings the tick
+  // step closest to that many report periods.
+  std::int64_t ticks = raw_ticks;
+  const bool first = !started_;
+  if (started_) {
+    const std::int64_t step_ticks = (raw_ticks - newest_ticks_) & 0xFFFF;
+    std::int64_t wraps = 0;
+    if (step.is_new) {
+      const std::int64_t expected = static_cast<std::int64_t>(step.lost + 1) * nominal_report_ticks_;
+      wraps = std::max<std::int64_t>(0, (expected - step_ticks + 0x8000) / 0x10000);
+    } else if (step_ticks == 0 || step_ticks >= 0x8000) {
+      stats_.duplicates += per_report;  // the same (or an older) report again
+      return ParseError::none;
+    }
+    if (step_ticks == 0 && wraps == 0) {
+      stats_.duplicates += per_report;
+      return ParseError::none;
+    }
+    ticks = newest_ticks_ + step_ticks + wraps * 0x10000;
   }
   if (step.is_new) stats_.lost += step.lost * per_report;
-  if (clock_.started()) {
+  const std::int64_t t_ns = ticks_to_ns(ticks, psmove::kTickPeriod);
+  if (!first) {
     // The half-frame spacing follows the real report period (over any lost reports).
-    const std::int64_t delta = (t_ns - newest_ns_) / static_cast<std::int64_t>(2 * (step.is_new ? step.lost + 1 : 1));
-    if (delta >= 1'000'000 && delta <= 50'000'000) half_frame_ns_ = delta;
+    const std::int64_t reports = static_cast<std::int64_t>(step.is_new ? step.lost + 1 : 1);
+    const std::int64_t half = (t_ns - newest_ns_) / (2 * reports);
+    if (half >= 1'000'000 && half <= 50'000'000) half_frame_ns_ = half;
   }
-  const bool first = !clock_.started();
-  clock_.update_ticks(raw_ticks);
+  started_ = true;
+  newest_ticks_ = ticks;
 
   if (zcm1) {
     const std::array<int, 3> mag = sony_detail::unpack_mag(r + psmove::kTempMag);

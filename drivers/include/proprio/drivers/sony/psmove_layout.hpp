@@ -49,6 +49,10 @@ inline constexpr TickPeriod kTickPeriod{1'000, 1};
 // Spacing of the two ZCM1 half-frames when no earlier report gives the real one: two
 // samples per ~88 Hz report, ~176 Hz (JoustMania #261).
 inline constexpr std::int64_t kNominalHalfFrameNs = 1'000'000'000 / 176;
+// Nominal report periods, used only to resolve 16-bit timestamp wraps over lost reports:
+// ZCM1 ~88 Hz, ZCM2 ~790 Hz (both measured in JoustMania #261).
+inline constexpr std::int64_t kNominalReportNsZcm1 = 2 * kNominalHalfFrameNs;
+inline constexpr std::int64_t kNominalReportNsZcm2 = 1'000'000'000 / 790;
 
 // Magnetometer (ZCM1 only): 12-bit signed, -2048..2047. The chip is an AKM AK8974
 // (eissq.com "Repurposing the PS3 Move magnetometer"); its datasheet is not public, so we use

@@ -38,8 +38,10 @@ class PsMoveParser final : public ImuParser {
   PsMoveImuCalibration calibration_;
   bool has_device_calibration_ = false;
   PsMoveCalibrationAssembler assembler_;
-  TickUnwrapper clock_{psmove::kTimestampBits, psmove::kTickPeriod};
+  bool started_ = false;
+  std::int64_t newest_ticks_ = 0;  // unwrapped
   std::int64_t newest_ns_ = 0;
+  std::int64_t nominal_report_ticks_;
   std::int64_t half_frame_ns_ = psmove::kNominalHalfFrameNs;
   SequenceTracker seq_{psmove::kSeqBits};
   ParseStats stats_{};
