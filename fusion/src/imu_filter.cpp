@@ -9,7 +9,9 @@
 namespace proprio::fusion {
 
 ImuFilter::ImuFilter(const ImuFilterParams& params) noexcept
-    : p_(params), bias_var_(params.bias_sigma_init_radps * params.bias_sigma_init_radps) {}
+    : p_(params),
+      bias_var_(params.bias_sigma_init_radps * params.bias_sigma_init_radps),
+      scale_var_(params.scale_sigma_init * params.scale_sigma_init) {}
 
 namespace {
 bool all_below(const glm::vec3& var, float sigma) {
@@ -59,6 +61,8 @@ void ImuFilter::start(const drivers::ImuSample& s) noexcept {
   }
   east_S_lp_.reset(glm::conjugate(q_acc_) * glm::vec3(1.0f, 0.0f, 0.0f));
   north_S_lp_.reset(glm::conjugate(q_acc_) * glm::vec3(0.0f, 1.0f, 0.0f));
+  east_gyr_lp_.reset(glm::vec3(0.0f));
+  north_gyr_lp_.reset(glm::vec3(0.0f));
   if (use_mag_ && s.has_mag) update_mag(s.mag_uT, 0.0f);
 }
 
@@ -81,7 +85,7 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
   t_since_start_s_ += dt_s;
 
   // 1. Strapdown: q_gyr <- q_gyr * exp(omega dt / 2), right-multiplied (body rate).
-  const glm::vec3 rate = s.gyr_radps - bias_radps_;
+  const glm::vec3 rate = s.gyr_radps - bias_radps_ - scale_err_ * s.gyr_radps;
   last_rate_radps_ = rate;
   q_gyr_ = normalized_or_identity(q_gyr_ * quat_from_rotvec(rate * dt_s));
 
@@ -119,9 +123,13 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
   // 4. Bias during motion: the tilt correction undoes drift R*(bias error) in the horizontal
   //    plane, so its rate, taken back to the sensor frame, measures the bias error there.
   const glm::quat q6_inv = glm::conjugate(quat_6d());
-  const glm::vec3& east_lp = east_S_lp_.step(q6_inv * glm::vec3(1.0f, 0.0f, 0.0f), g);
-  const glm::vec3& north_lp = north_S_lp_.step(q6_inv * glm::vec3(0.0f, 1.0f, 0.0f), g);
-  if (!flags_.at_rest && settled) update_bias_motion(corr_E, east_lp, north_lp, dt_s);
+  const glm::vec3 east_S = q6_inv * glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 north_S = q6_inv * glm::vec3(0.0f, 1.0f, 0.0f);
+  east_S_lp_.step(east_S, g);
+  north_S_lp_.step(north_S, g);
+  east_gyr_lp_.step(east_S * s.gyr_radps, g);
+  north_gyr_lp_.step(north_S * s.gyr_radps, g);
+  if (!flags_.at_rest && settled) update_bias_motion(corr_E, dt_s);
 
   // 5. Heading.
   if (use_mag_ && s.has_mag) update_mag(s.mag_uT, dt_s);
@@ -151,19 +159,26 @@ void ImuFilter::update_rest(const drivers::ImuSample& s, float dt_s) noexcept {
   flags_.bias_converged = all_below(bias_var_, p_.bias_converged_radps);
 }
 
-void ImuFilter::update_bias_motion(const glm::vec3& corr_E, const glm::vec3& east_lp,
-                                   const glm::vec3& north_lp, float dt_s) noexcept {
-  // Measurement y = corr/dt = -h . (bias_true - bias) per earth axis, noise psd/dt.
+void ImuFilter::update_bias_motion(const glm::vec3& corr_E, float dt_s) noexcept {
+  // Measurement y = corr/dt = -(h_b . bias_err + h_s . scale_err) per horizontal earth axis,
+  // noise psd/dt; sequential scalar updates with a diagonal covariance.
   const float r = p_.bias_motion_psd / dt_s;
   const float inv_dt = 1.0f / dt_s;
+  const float var_s0 = p_.scale_sigma_init * p_.scale_sigma_init;
+  scale_var_ = glm::min(scale_var_ + dt_s * var_s0 / p_.bias_forget_s, glm::vec3(var_s0));
   for (int row = 0; row < 2; ++row) {
-    const glm::vec3& h = row == 0 ? east_lp : north_lp;
+    const glm::vec3& hb = row == 0 ? east_S_lp_.stage2 : north_S_lp_.stage2;
+    const glm::vec3& hs = row == 0 ? east_gyr_lp_.stage2 : north_gyr_lp_.stage2;
     const float y = (row == 0 ? corr_E.x : corr_E.y) * inv_dt;
-    const glm::vec3 ph = bias_var_ * h;
-    const float inv_s = 1.0f / (glm::dot(ph, h) + r);
-    bias_radps_ -= ph * (y * inv_s);
-    bias_var_ -= ph * ph * inv_s;
+    const glm::vec3 phb = bias_var_ * hb;
+    const glm::vec3 phs = scale_var_ * hs;
+    const float inv_s = 1.0f / (glm::dot(phb, hb) + glm::dot(phs, hs) + r);
+    bias_radps_ -= phb * (y * inv_s);
+    bias_var_ -= phb * phb * inv_s;
+    scale_err_ -= phs * (y * inv_s);
+    scale_var_ -= phs * phs * inv_s;
   }
+  scale_err_ = glm::clamp(scale_err_, glm::vec3(-p_.scale_clip), glm::vec3(p_.scale_clip));
   const float clip = p_.bias_clip_radps;
   bias_radps_ = glm::clamp(bias_radps_, glm::vec3(-clip), glm::vec3(clip));
 }
@@ -229,21 +244,32 @@ void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
     head_c_ = std::cos(0.5f * delta);
     head_s_ = std::sin(0.5f * delta);
     flags_.heading_from_mag = true;
-    mag_samples_ = 1.0f;
+    head_var_ = p_.mag_heading_psd / std::max(dt_s, 1e-3f);
     return;
   }
-  float k = dt_s / (p_.tau_mag_s + dt_s);
-  if (flags_.mag_disturbed) {
-    if (mag_disturbed_s_ < p_.mag_max_reject_s) return;
-    k *= p_.mag_reject_gain_factor;
-  }
-  mag_samples_ += 1.0f;
-  k = std::max(k, 1.0f / mag_samples_);  // running mean during start-up
+  const float rate = glm::length(last_rate_radps_);
+  const float w = p_.head_drift_per_radps * rate;
+  head_var_ += (p_.head_drift_psd + w * w) * dt_s;
+  const float wm = p_.mag_noise_per_radps * rate;
+  float r = p_.mag_heading_psd * (1.0f + wm * wm) / dt_s;
   const float cd = head_c_ * head_c_ - head_s_ * head_s_;
   const float sd = 2.0f * head_c_ * head_s_;
-  const float mx = cd * m.x - sd * m.y;
-  const float my = sd * m.x + cd * m.y;
-  const float half = 0.5f * k * fast_atan2(mx, my);
+  const float innovation = fast_atan2(cd * m.x - sd * m.y, sd * m.x + cd * m.y);
+  // Innovation gate: a heading that disagrees with the gyro-propagated estimate beyond
+  // gate_sigma standard deviations is a disturbance the norm/dip test cannot see (a magnet
+  // that moves with the sensor or a local field that only turns the horizontal component).
+  const float gate = p_.mag_gate_sigma * p_.mag_gate_sigma *
+                     (head_var_ + p_.mag_heading_sigma_rad * p_.mag_heading_sigma_rad);
+  const bool outlier = innovation * innovation > gate;
+  head_rejected_s_ = outlier ? head_rejected_s_ + dt_s : 0.0f;
+  if (outlier) flags_.mag_disturbed = true;
+  if (flags_.mag_disturbed) {
+    if (std::max(mag_disturbed_s_, head_rejected_s_) < p_.mag_max_reject_s) return;
+    r /= p_.mag_reject_gain_factor * p_.mag_reject_gain_factor;
+  }
+  const float k = head_var_ / (head_var_ + r);
+  head_var_ *= 1.0f - k;
+  const float half = 0.5f * k * innovation;
   const float c = head_c_ - head_s_ * half;
   const float s = head_s_ + head_c_ * half;
   const float inv = 1.0f / std::sqrt(c * c + s * s);

@@ -20,7 +20,14 @@ namespace proprio::fusion {
 // One parameter set for every device; see docs/fusion.md for the reasoning behind each.
 struct ImuFilterParams {
   float tau_acc_s = 3.0f;  // accelerometer low-pass in I (tilt correction time constant)
-  float tau_mag_s = 9.0f;  // heading correction time constant
+  // Heading offset: a scalar Kalman filter. Gyro heading drift grows as a random walk whose
+  // intensity rises with rotation rate (scale-factor and misalignment errors), the
+  // magnetometer heading carries correlated errors (tilt error x tan(dip), field gradients).
+  float head_drift_psd = 1.7e-6f;       // rad^2/s at rest
+  float head_drift_per_radps = 0.0f;    // extra drift rate per rad/s of rotation
+  float mag_heading_psd = 2.7e-3f;      // rad^2 * s, at rest
+  float mag_noise_per_radps = 0.0f;     // relative growth of that noise per rad/s (timing skew)
+  float head_sigma_init_rad = 3.2f;     // unknown at start
 
   // Rest: gyro and accelerometer stay near their own low-pass references for rest_min_s.
   float rest_tau_s = 0.5f;
@@ -36,6 +43,9 @@ struct ImuFilterParams {
   float bias_forget_s = 1000.0f;  // bias uncertainty grows back to sigma_init over this time
   float bias_motion_psd = 5e-3f;  // noise density of the tilt-correction rate, (rad/s)^2 * s
   float bias_clip_radps = 2.0f * 0.0174532925f;
+  // Gyro scale-factor error per axis, observed like the bias but through rate x rotation.
+  float scale_sigma_init = 0.01f;
+  float scale_clip = 0.03f;
   float bias_converged_radps = 0.1f * 0.0174532925f;
 
   // Magnetic disturbance: field norm / dip versus a slowly adapting reference.
@@ -45,6 +55,8 @@ struct ImuFilterParams {
   float mag_new_field_s = 20.0f;              // matching time before a new field is accepted
   float mag_new_field_first_s = 5.0f;         // ... the first time
   float mag_new_field_min_rate_radps = 20.0f * 0.0174532925f;  // only while rotating
+  float mag_gate_sigma = 1e3f;                // heading innovation gate
+  float mag_heading_sigma_rad = 2.0f * 0.0174532925f;  // one sample's heading noise
   float mag_max_reject_s = 60.0f;             // then correct anyway, ...
   float mag_reject_gain_factor = 0.5f;        // ... twice as slowly
 
@@ -78,6 +90,7 @@ class ImuFilter {
   [[nodiscard]] const ImuFilterFlags& flags() const noexcept { return flags_; }
 
   [[nodiscard]] glm::vec3 bias_radps() const noexcept { return bias_radps_; }
+  [[nodiscard]] glm::vec3 scale_error() const noexcept { return scale_err_; }
   [[nodiscard]] float bias_sigma_radps() const noexcept;
   // Restores a stored bias (e.g. from BiasStore) with its uncertainty.
   void set_bias(const glm::vec3& bias_radps, float sigma_radps) noexcept;
@@ -85,8 +98,7 @@ class ImuFilter {
  private:
   void start(const drivers::ImuSample& s) noexcept;
   void update_rest(const drivers::ImuSample& s, float dt_s) noexcept;
-  void update_bias_motion(const glm::vec3& corr_E, const glm::vec3& east_lp,
-                          const glm::vec3& north_lp, float dt_s) noexcept;
+  void update_bias_motion(const glm::vec3& corr_E, float dt_s) noexcept;
   void update_mag(const glm::vec3& mag_uT, float dt_s) noexcept;
 
   ImuFilterParams p_;
@@ -106,11 +118,15 @@ class ImuFilter {
   // accelerometer: the tilt correction responds to bias through this same filter.
   LowPass2Vec3 east_S_lp_;
   LowPass2Vec3 north_S_lp_;
+  LowPass2Vec3 east_gyr_lp_;   // the same rows times the raw gyro, for the scale factor
+  LowPass2Vec3 north_gyr_lp_;
   glm::vec3 last_rate_radps_{0.0f};
 
   // Gyro bias, sensor frame, and its variance per axis.
   glm::vec3 bias_radps_{0.0f};
   glm::vec3 bias_var_{0.0f};
+  glm::vec3 scale_err_{0.0f};  // gyro reads (1 + scale_err) times the true rate
+  glm::vec3 scale_var_{0.0f};
 
   // Rest detection.
   LowPass2Vec3 rest_gyr_lp_;
@@ -120,13 +136,14 @@ class ImuFilter {
   // Heading offset delta (rotation about ENU z applied after quat_6d) as (cos, sin) of delta/2.
   float head_c_ = 1.0f;
   float head_s_ = 0.0f;
-  float mag_samples_ = 0.0f;       // running-mean start-up of the heading
+  float head_var_ = 0.0f;          // rad^2
   float mag_ref_norm_ = 0.0f;      // reference field norm, uT (0 = none yet)
   float mag_ref_dip_ = 0.0f;       // reference dip, rad
   float mag_cand_norm_ = 0.0f;     // candidate for a new homogeneous field
   float mag_cand_dip_ = 0.0f;
   float mag_cand_time_s_ = 0.0f;
   float mag_disturbed_s_ = 0.0f;
+  float head_rejected_s_ = 0.0f;
   bool mag_ref_accepted_once_ = false;
 
   ImuFilterFlags flags_{};
