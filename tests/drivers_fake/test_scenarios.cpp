@@ -63,7 +63,8 @@ TEST(Scenarios, DemoScriptShowsEachPostureWithItsLabel) {
   EXPECT_NEAR(glm::length(loop_a.T_world_head.position_m - loop_b.T_world_head.position_m), 0.0f, 1e-4f);
 }
 
-// No teleports: between 1 ms samples no device moves more than a person can (5 m/s).
+// No teleports: between 1 ms samples no device moves faster than a person can (5 m/s) or
+// turns faster than 20 rad/s.
 TEST(Scenarios, MotionIsContinuousIncludingLoopSeams) {
   for (std::string_view name : scenario_names()) {
     std::string error;
@@ -74,7 +75,11 @@ TEST(Scenarios, MotionIsContinuousIncludingLoopSeams) {
     for (std::int64_t t = 1'000'000; t < end; t += 1'000'000) {
       ASSERT_TRUE(src->sample(t, cur));
       for (auto m : {&BodyTruth::T_world_head, &BodyTruth::T_world_left, &BodyTruth::T_world_right})
+      {
         ASSERT_LT(glm::length((cur.*m).position_m - (prev.*m).position_m), 0.005f) << name << " at t=" << t;
+        const glm::quat d = glm::conjugate((prev.*m).orientation) * (cur.*m).orientation;
+        ASSERT_LT(2.0f * glm::length(glm::vec3{d.x, d.y, d.z}), 0.02f) << name << " turns too fast at t=" << t;
+      }
       prev = cur;
     }
   }

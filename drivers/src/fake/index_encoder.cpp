@@ -62,7 +62,10 @@ bool IndexImuEncoder::push(const SynthSample& s, std::span<std::uint8_t, kIndexI
   ticks_ += config_.ticks_per_sample;  // u32 wrap is the device's
   seq_ = static_cast<std::uint8_t>(seq_ + 1);
   slot_ = static_cast<std::uint8_t>((slot_ + 1) % 3);
-  if (++pending_ < config_.samples_per_report[pattern_pos_]) return false;
+  // A running device's ring is full before the host reads it: the first report after the
+  // stale one carries three new samples.
+  if (filled_ < 3) ++filled_;
+  if (++pending_ < config_.samples_per_report[pattern_pos_] || filled_ < 3) return false;
   pending_ = 0;
   pattern_pos_ = static_cast<std::uint8_t>((pattern_pos_ + 1) % config_.pattern_length);
   write(report, ring_);

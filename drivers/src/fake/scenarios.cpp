@@ -124,11 +124,11 @@ Stance walk(const BodyDims& d, float t) {
   return s;
 }
 
-// 8 s: turn on the spot 90 degrees left, back, 90 degrees right, back; head leads.
+// 8 s: turn on the spot 90 degrees left, back, 90 degrees right, back; the head leads.
 Stance turn(const BodyDims& d, float t) {
   Stance s = neutral(d);
   s.yaw_rad = 0.5f * kPi * std::sin(2.0f * kPi * t / 8.0f);
-  s.head_yaw_rad = 0.15f * std::sin(2.0f * kPi * t / 8.0f + 0.3f);
+  s.head_yaw_rad = 0.3f * s.yaw_rad;  // the head turns further than the trunk
   return s;
 }
 

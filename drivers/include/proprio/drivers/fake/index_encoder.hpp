@@ -61,6 +61,7 @@ class IndexImuEncoder {
   std::uint8_t slot_;
   std::uint8_t pending_ = 0;
   std::uint8_t pattern_pos_ = 0;
+  std::uint8_t filled_ = 0;  // samples in the ring since the stream started (up to 3)
 };
 
 // Feature report 0x01 (64 B) {0x01, gyro code, accel code}: gyro = 250 << code deg/s,
