@@ -39,8 +39,13 @@ Posture ClassifyCues(const ImprovedParams& prm, const ImprovedCues& c, Posture c
   const bool high_enough =
       !Below(c.height_frac, prm.step_min_height_frac, band, current != Posture::step,
              height_margin);
-  if (c.speed_mps > step_speed && high_enough) {
+  const bool level = std::abs(c.vertical_speed_mps) < prm.step_max_vertical_ratio * c.speed_mps;
+  if (c.speed_mps > step_speed && high_enough && level) {
     margin = std::min((c.speed_mps - step_speed) / prm.step_enter_speed_mps, height_margin);
+    return Posture::step;
+  }
+  if (c.height_frac > prm.jump_height_frac) {
+    margin = c.height_frac - prm.jump_height_frac;
     return Posture::step;
   }
   const bool was_low = current == Posture::crouch || current == Posture::lean;
@@ -72,8 +77,10 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
     const float inst_mps = std::hypot(dp.x, dp.z) / dt_s;
     const float alpha = dt_s / (prm.speed_tau_s + dt_s);
     st.speed_mps += alpha * (inst_mps - st.speed_mps);
+    st.vertical_speed_mps += alpha * (dp.y / dt_s - st.vertical_speed_mps);
   } else {
     st.speed_mps = 0.0f;
+    st.vertical_speed_mps = 0.0f;
     dt_s = 0.0f;
   }
   st.last_head_body_m = in.head_body_m;
@@ -83,6 +90,7 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   ImprovedCues cues;
   cues.height_frac = in.head_body_m.y / h_m;
   cues.speed_mps = st.speed_mps;
+  cues.vertical_speed_mps = st.vertical_speed_mps;
   cues.pitch_rad = HeadPitch_rad(in.head_orientation_body);
   if (in.hands_valid) {
     cues.lowest_hand_frac = std::min(in.left_hand_body_m.y, in.right_hand_body_m.y) / h_m;
