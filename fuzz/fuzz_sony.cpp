@@ -18,6 +18,7 @@
 #include "proprio/drivers/sony/psmove_parser.hpp"
 #include "proprio/drivers/sony/psvr_calibration.hpp"
 #include "proprio/drivers/sony/psvr_parser.hpp"
+#include "proprio/drivers/sony/sony_crc.hpp"
 
 namespace {
 
@@ -43,6 +44,18 @@ void feed(Parser& parser, std::span<const std::uint8_t> report, std::size_t max_
   check(parser, e, out, max_samples);
 }
 
+// Bluetooth reports: half the time the CRC is made valid first, so the fuzzer reaches the
+// decoding behind the CRC check instead of only the check.
+template <typename Parser>
+void feed_bt(Parser& parser, std::span<const std::uint8_t> report, bool fix_crc) {
+  if (!fix_crc || report.size() < 5 || report.size() > 128) return feed(parser, report, 1);
+  std::array<std::uint8_t, 128> buf{};
+  std::memcpy(buf.data(), report.data(), report.size());
+  const std::span<std::uint8_t> fixed(buf.data(), report.size());
+  crc32_store(kCrcSeedInput, fixed);
+  feed(parser, fixed, 1);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -54,9 +67,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::uint8_t> report(data + 1, size - 1);
   switch (data[0] % 11) {
     case 0: feed(ds4_usb, report, 1); break;
-    case 1: feed(ds4_bt, report, 1); break;
+    case 1: feed_bt(ds4_bt, report, (data[0] / 11) % 2 == 1); break;
     case 2: feed(ds_usb, report, 1); break;
-    case 3: feed(ds_bt, report, 1); break;
+    case 3: feed_bt(ds_bt, report, (data[0] / 11) % 2 == 1); break;
     case 4: feed(zcm1, report, 2); break;
     case 5: feed(zcm2, report, 1); break;
     case 6: feed(psvr, report, 2); break;
