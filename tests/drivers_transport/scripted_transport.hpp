@@ -24,6 +24,7 @@ struct TransportCall {
 struct TransportScript {
   std::vector<TransportCall> calls;
   std::map<std::uint8_t, std::vector<std::uint8_t>> feature_replies;  // by report id
+  std::map<std::uint8_t, std::deque<std::vector<std::uint8_t>>> feature_sequences;  // popped first
   std::map<std::uint8_t, int> feature_stalls;  // fail this many GET/SETs of an id first
   std::deque<std::vector<std::uint8_t>> inputs;  // read_input pops these; empty -> timeout
   bool disconnected = false;                     // every call returns disconnected
@@ -64,6 +65,13 @@ class ScriptedTransport final : public drivers::HidTransport {
     script_->calls.push_back({'G', {id}});
     if (script_->disconnected) return gone();
     if (stalled(id)) return {drivers::IoStatus::error, 0};
+    if (auto seq = script_->feature_sequences.find(id); seq != script_->feature_sequences.end() && !seq->second.empty()) {
+      const auto reply = std::move(seq->second.front());
+      seq->second.pop_front();
+      const std::size_t n = std::min(reply.size(), buffer.size());
+      std::copy_n(reply.begin(), n, buffer.begin());
+      return {drivers::IoStatus::ok, n};
+    }
     const auto it = script_->feature_replies.find(id);
     if (it == script_->feature_replies.end()) {
       error_ = "get feature report: Broken pipe (scripted: no reply for this id)";

@@ -2,6 +2,8 @@
 // failures explained in one line, reports parsed, keep-alive on schedule, disconnects.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "proprio/drivers/device_session.hpp"
@@ -258,4 +260,71 @@ TEST(DeviceSession, RealDs4UsbStartupWithRealCalibrationBlob) {
   pd::DeviceSession s2(std::make_unique<pt::ScriptedTransport>(script, id), deps);
   EXPECT_FALSE(s2.start(0));
   EXPECT_NE(s2.reason().find("cannot build the 'ds4-usb' decoder"), std::string::npos) << s2.reason();
+}
+
+// The real wired Index controller start-up (Valve's protocol table and parser): the config
+// arrives as 30 feature-0x11 chunks captured from the device, which the session must keep
+// reading until the zero-length chunk; then real IMU reports from the same capture must
+// decode to about 1 g at rest.
+TEST(DeviceSession, RealIndexControllerConfigChunksAndImuStream) {
+  const std::string dir = std::string(PROPRIO_SHARED_DIR) + "/data/hid/valve-index";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "SKIPPED LOUDLY: " << dir << " is missing; no real Index capture";
+  if (pd::find_protocol("index-controller") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no index-controller protocol";
+  pd::HexFile chunks, imu;
+  std::string error;
+  ASSERT_TRUE(pd::read_hex_file(dir + "/index-controller-wired-28de-2300-config-0x11-chunks.hex", chunks, error)) << error;
+  ASSERT_TRUE(pd::read_hex_file(dir + "/index-controller-wired-28de-2300-ep81-report-0x20-imu.hex", imu, error)) << error;
+  ASSERT_EQ(chunks.reports.size(), 30u);
+
+  auto script = std::make_shared<pt::TransportScript>();
+  for (const auto& c : chunks.reports) script->feature_sequences[0x11].push_back(c.bytes);
+  script->feature_replies[0x10] = {0x10, 0x0c, 0x1f};  // the 0x10 reply seen in the Index HMD capture
+  // Range report: not in this capture; composed with MPU-6500 codes for +-2000 dps / +-8 g,
+  // the codes the Watchman-connected Index controller answered (01 03 02).
+  script->feature_replies[0x01] = {0x01, 0x03, 0x02};
+  for (const auto& r : imu.reports) script->inputs.push_back(r.bytes);
+
+  pd::DeviceIdentity id;
+  id.name = "index-controller";
+  id.product = "Valve Index controller (cable)";
+  id.path = "/dev/hidraw9";
+  pd::SessionDeps deps;
+  deps.sleep_ms = [](std::uint32_t) {};
+  pd::DeviceSession s(std::make_unique<pt::ScriptedTransport>(script, id), deps);
+  ASSERT_TRUE(s.start(0)) << s.reason();
+  EXPECT_EQ(script->feature_sequences[0x11].size(), 0u) << "every chunk up to the zero-length one was read";
+
+  struct GravitySink final : pd::SampleSink {
+    std::vector<float> norms;
+    void on_report(const pd::DeviceIdentity&, const pd::ParsedReport& r, std::int64_t) noexcept override {
+      for (std::size_t i = 0; i < r.count; ++i) {
+        const glm::vec3 a = r.samples[i].acc_mps2;
+        norms.push_back(std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z));
+      }
+    }
+  } sink;
+  for (std::size_t i = 0; i < imu.reports.size(); ++i) s.pump(static_cast<std::int64_t>(i) * 4 * kMs, 0, sink);
+  EXPECT_EQ(s.stats().reports, imu.reports.size());
+  EXPECT_GT(sink.norms.size(), imu.reports.size()) << "ring slots: more unique samples than reports";
+  std::sort(sink.norms.begin(), sink.norms.end());
+  const float median = sink.norms[sink.norms.size() / 2];
+  EXPECT_NEAR(median, 9.81f, 0.5f) << "resting controller reads about 1 g";
+}
+
+TEST(DeviceSession, ChunkedReadWithoutEndIsCutOff) {
+  if (pd::find_protocol("index-controller") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no index-controller protocol";
+  auto script = std::make_shared<pt::TransportScript>();
+  script->feature_replies[0x01] = {0x01, 0x03, 0x02};
+  script->feature_replies[0x10] = {0x10, 0x0c, 0x1f};
+  script->feature_replies[0x11] = {0x11, 0x02, 0x78, 0x9c};  // never a zero-length chunk
+  pd::DeviceIdentity id;
+  id.name = "index-controller";
+  id.product = "Valve Index controller (cable)";
+  id.path = "/dev/hidraw9";
+  pd::SessionDeps deps;
+  deps.sleep_ms = [](std::uint32_t) {};
+  pd::DeviceSession s(std::make_unique<pt::ScriptedTransport>(script, id), deps);
+  EXPECT_FALSE(s.start(0));
+  EXPECT_NE(s.reason().find("did not end after 1024 replies"), std::string::npos) << s.reason();
+  EXPECT_EQ(script->count('G'), 1024u + 2u);
 }

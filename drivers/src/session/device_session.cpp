@@ -6,6 +6,8 @@
 #include <ctime>
 #include <vector>
 
+#include "repeated_reads.hpp"
+
 namespace proprio::drivers {
 
 namespace {
@@ -62,14 +64,8 @@ void DeviceSession::fail(SessionState state, std::string reason) noexcept {
   reason_ = std::move(reason);
 }
 
-bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::size_t count, std::string_view phase,
-                             ParserConfig* config) {
-  if (step.kind == ControlKind::wait_ms) {
-    sleep(step.wait_ms);
-    return true;
-  }
+IoResult DeviceSession::attempt(const ControlStep& step, std::vector<std::uint8_t>& reply) {
   IoResult r;
-  std::vector<std::uint8_t> reply;
   for (int attempt = 1; attempt <= options_.step_attempts; ++attempt) {
     if (attempt > 1) {
       ++stats_.step_retries;
@@ -82,25 +78,51 @@ bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::si
         reply.assign(std::max<std::size_t>(step.bytes.size(), 1), 0);
         reply[0] = step.bytes.empty() ? 0 : step.bytes[0];
         r = transport_->get_feature(reply);
+        if (r.status == IoStatus::ok) reply.resize(std::min(r.bytes, reply.size()));
         break;
       case ControlKind::wait_ms: break;
     }
-    if (r.status == IoStatus::ok) {
-      if (step.kind == ControlKind::get_feature && config != nullptr) {
-        reply.resize(std::min(r.bytes, reply.size()));
-        config->feature_reports.push_back(std::move(reply));
-      }
-      return true;
-    }
-    if (r.status == IoStatus::disconnected) break;
+    if (r.status == IoStatus::ok || r.status == IoStatus::disconnected) break;
   }
+  return r;
+}
+
+bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::size_t count, std::string_view phase,
+                             ParserConfig* config) {
+  if (step.kind == ControlKind::wait_ms) {
+    sleep(step.wait_ms);
+    return true;
+  }
+  std::vector<std::uint8_t> reply;
+  IoResult r = attempt(step, reply);
+  std::string trouble;  // set when the device answered but the answer is unusable
+  if (r.status == IoStatus::ok && step.kind == ControlKind::get_feature && config != nullptr) {
+    const detail::RepeatedRead* repeat =
+        reply.empty() ? nullptr : detail::find_repeated_read(protocol_->name, reply[0]);
+    config->feature_reports.push_back(reply);
+    // Multi-reply reads: ask again until the length byte says the data ended.
+    for (std::size_t n = 1; repeat != nullptr && reply.size() > repeat->length_byte && reply[repeat->length_byte] != 0;
+         ++n) {
+      if (n >= repeat->max_replies) {
+        trouble = "did not end after " + std::to_string(n) + " replies";
+        break;
+      }
+      r = attempt(step, reply);
+      if (r.status != IoStatus::ok) break;
+      config->feature_reports.push_back(reply);
+    }
+  }
+  if (r.status == IoStatus::ok && trouble.empty()) return true;
+
   char where[64];
   std::snprintf(where, sizeof where, "%.*s step %zu/%zu", static_cast<int>(phase.size()), phase.data(), index + 1,
                 count);
   const std::string why = step.why.empty() ? std::string(kind_name(step.kind)) : std::string(step.why);
   const char* detail = transport_->last_error();
   std::string line = describe(identity()) + ": " + where + " '" + why + "' ";
-  if (r.status == IoStatus::disconnected) {
+  if (!trouble.empty()) {
+    line += trouble;
+  } else if (r.status == IoStatus::disconnected) {
     line += "failed: device disconnected";
   } else {
     line += "failed after " + std::to_string(options_.step_attempts) + " tries";

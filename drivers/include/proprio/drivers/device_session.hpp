@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "proprio/drivers/parser_factory.hpp"
 #include "proprio/drivers/protocol.hpp"
@@ -91,6 +92,7 @@ class DeviceSession {
   [[nodiscard]] const DeviceIdentity& identity() const noexcept { return transport_->identity(); }
 
  private:
+  IoResult attempt(const ControlStep& step, std::vector<std::uint8_t>& reply);
   bool run_step(const ControlStep& step, std::size_t index, std::size_t count, std::string_view phase,
                 ParserConfig* config);
   bool send_keepalive(std::int64_t now_ns) noexcept;
