@@ -16,6 +16,7 @@
 
 #include "proprio/drivers/parser.hpp"
 #include "proprio/drivers/sony/ds_calibration.hpp"
+#include "proprio/drivers/sony/sony_bus.hpp"
 #include "proprio/drivers/unwrap.hpp"
 
 namespace proprio::drivers::sony {
@@ -46,8 +47,6 @@ inline constexpr unsigned kTimestampBits = 16;
 // buttons[2] bits 2..7 count reports (6 bits).
 inline constexpr unsigned kCounterBits = 6;
 }  // namespace ds4
-
-enum class SonyBus : std::uint8_t { usb, bluetooth };
 
 // InputState for both DS4 and DualSense:
 //   buttons = buttons[0] | buttons[1] << 8 | buttons[2] << 16 of the report (hat in bits 0..3,

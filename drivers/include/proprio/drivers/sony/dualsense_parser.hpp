@@ -14,8 +14,8 @@
 #include <span>
 
 #include "proprio/drivers/parser.hpp"
-#include "proprio/drivers/sony/ds4_parser.hpp"
 #include "proprio/drivers/sony/ds_calibration.hpp"
+#include "proprio/drivers/sony/sony_bus.hpp"
 #include "proprio/drivers/unwrap.hpp"
 
 namespace proprio::drivers::sony {
@@ -45,7 +45,8 @@ inline constexpr unsigned kTimestampBits = 32;
 inline constexpr unsigned kSeqBits = 8;
 }  // namespace dualsense
 
-// InputState: see Ds4Parser (same bit and axis layout; buttons[2] bit 2 is the mic mute).
+// InputState: as Ds4Parser's (buttons[0..2] packed into bits 0..23 with buttons[2] bit 2 =
+// mic mute; axes 0/1 left stick, 2 R2, 3 L2, 4/5 right stick); battery from the status byte.
 class DualSenseParser final : public ImuParser {
  public:
   explicit DualSenseParser(SonyBus bus) noexcept;
