@@ -1,6 +1,159 @@
-// propriod placeholder until the walking skeleton lands.
+// propriod: the proprio body-tracking service. Reads the configuration (and command-line
+// overrides), opens the devices, and runs the pipeline until SIGTERM/SIGINT.
+#include <CLI/CLI.hpp>
+
+#include <grp.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
-int main() {
-  std::fprintf(stderr, "propriod: not built yet\n");
-  return 1;
+#include <string>
+#include <thread>
+
+#include "proprio/core/clock.hpp"
+#include "proprio/daemon/config.hpp"
+#include "proprio/daemon/notify.hpp"
+#include "proprio/daemon/runtime.hpp"
+#include "proprio/daemon/signals.hpp"
+
+namespace {
+
+using proprio::daemon::Config;
+
+// Splits "--fake" / "--fake=SCENARIO" (CLI11 wants an explicit value otherwise).
+std::string take_fake_flag(int& argc, char** argv, bool& fake) {
+  std::string scenario;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--fake") {
+      fake = true;
+    } else if (a.rfind("--fake=", 0) == 0) {
+      fake = true;
+      scenario = a.substr(7);
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+  return scenario;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool fake = false;
+  const std::string fake_scenario = take_fake_flag(argc, argv, fake);
+
+  CLI::App app{"propriod: VR body-tracking service (devices -> fusion -> body solver -> shared memory)\n"
+               "  --fake[=SCENARIO]  fake devices speaking the real wire formats (scenarios: demo, tpose,\n"
+               "                     idle, crouch, lean, step, walk, turn, reach, wave; default demo)",
+               "propriod"};
+  std::string config_path, check_config_path, replay, record, record_format = "joints-csv", shm_name;
+  double rate_hz = 0, seconds = 0, speed = 1.0;
+  std::uint64_t seed = 0;
+  bool deterministic = false, left_index = false;
+  float height_m = 1.75f;
+  app.add_option("--config,-c", config_path, "TOML configuration file");
+  app.add_option("--check-config", check_config_path, "Check a configuration file and exit (0 ok, 2 errors)");
+  app.add_option("--fake-replay", replay, "Replay a BVH clip through the fake devices");
+  app.add_flag("--deterministic", deterministic, "With fake devices: motion time, as fast as possible, then exit");
+  app.add_option("--seed", seed, "Seed of the fake devices' noise");
+  app.add_option("--speed", speed, "Real-time factor of the fake motion");
+  app.add_option("--height", height_m, "Height of the fake person in metres");
+  app.add_flag("--left-index", left_index, "Fake left hand as an Index controller instead of a PS Move");
+  app.add_option("--rate", rate_hz, "Solver and publish rate in Hz (default 500)");
+  app.add_option("--shm", shm_name, "Shared-memory segment name (default proprio)");
+  app.add_option("--seconds", seconds, "Stop after this many seconds");
+  app.add_option("--record", record, "Write every solved frame to this file");
+  app.add_option("--record-format", record_format, "joints-csv (bvh_eval.py score)");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!check_config_path.empty()) return proprio::daemon::check_config_main(check_config_path);
+
+  Config config = proprio::daemon::default_config();
+  if (!config_path.empty()) {
+    auto loaded = proprio::daemon::load_config(config_path);
+    if (!loaded.ok()) {
+      for (const auto& e : loaded.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
+      std::fprintf(stderr, "propriod: not starting: fix %s (propriod --check-config %s)\n",
+                   config_path.c_str(), config_path.c_str());
+      return 2;
+    }
+    config = *loaded.config;
+  }
+
+  proprio::daemon::RuntimeOptions options;
+  fake = fake || !replay.empty() || config.fake.enabled;
+  if (!fake) {
+    std::fprintf(stderr,
+                 "propriod: hardware mode is not wired into the pipeline yet; run with --fake "
+                 "(see README 'Status')\n");
+    return 2;
+  }
+  options.scenario = !fake_scenario.empty() ? fake_scenario
+                     : !config.fake.scenario.empty() ? config.fake.scenario
+                                                     : "demo";
+  options.replay_path = !replay.empty() ? replay : config.fake.replay;
+  options.seed = seed ? seed : (config.fake.seed ? config.fake.seed : 1);
+  options.deterministic = deterministic || config.fake.deterministic;
+  options.speed = speed;
+  options.left_psmove = !left_index;
+  options.user_height_m = height_m;
+  options.rate_hz = rate_hz > 0 ? rate_hz : config.solver.rate_hz;
+  options.run_seconds = seconds;
+  options.shm.name = !shm_name.empty() ? shm_name : config.shm.name;
+  options.shm.mode = static_cast<mode_t>(config.shm.mode);
+  options.shm.publish_rate_hz = static_cast<std::uint32_t>(options.rate_hz);
+  if (!config.shm.group.empty()) {
+    if (const group* g = ::getgrnam(config.shm.group.c_str())) {
+      options.shm.group = g->gr_gid;
+    } else {
+      std::fprintf(stderr, "propriod: shm.group '%s' does not exist (groupadd %s)\n",
+                   config.shm.group.c_str(), config.shm.group.c_str());
+      return 2;
+    }
+  }
+  options.record_path = record;
+  options.record_format = record_format;
+
+  // Block the stop/reload signals before any thread starts; a watcher turns them into flags.
+  proprio::daemon::SignalEvents signals;
+  std::atomic<bool> stop{false};
+  std::string error;
+  auto runtime = proprio::daemon::Runtime::create(options, error);
+  if (!runtime) {
+    std::fprintf(stderr, "propriod: %s\n", error.c_str());
+    return 1;
+  }
+  std::thread watcher([&] {
+    while (!stop.load()) {
+      const auto ev = signals.wait(100);
+      if (ev == proprio::daemon::SignalEvent::stop) stop = true;
+      // SIGHUP (reload) keeps the ring; the configuration reload lands with the service work.
+    }
+  });
+
+  proprio::daemon::Notifier notifier;
+  proprio::daemon::WatchdogPinger watchdog;
+  proprio::daemon::RuntimeHooks hooks;
+  hooks.on_ready = [&] {
+    notifier.ready();
+    std::fprintf(stderr, "propriod: publishing /dev/shm/%s at %.0f Hz from fake devices (%s)\n",
+                 options.shm.name.c_str(), options.rate_hz,
+                 options.replay_path.empty() ? options.scenario.c_str() : options.replay_path.c_str());
+  };
+  hooks.on_tick = [&](std::uint64_t frames) {
+    watchdog.tick(proprio::monotonic_now_ns());
+    (void)frames;
+  };
+  const int rc = runtime->run(stop, hooks, error);
+  notifier.stopping();
+  stop = true;
+  watcher.join();
+  const std::uint64_t frames = runtime->frames_published();
+  runtime.reset();  // closes the ring: CLOSED, then removed
+  if (rc != 0) std::fprintf(stderr, "propriod: %s\n", error.c_str());
+  std::fprintf(stderr, "propriod: stopped after %llu frames\n", static_cast<unsigned long long>(frames));
+  return rc;
 }

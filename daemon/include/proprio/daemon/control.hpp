@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -88,5 +89,10 @@ class ControlServer {
 [[nodiscard]] std::optional<nlohmann::json> control_call(const std::string& socket_path,
                                                          const nlohmann::json& request, int timeout_ms,
                                                          std::string& error);
+
+// What the CLI subcommands share: send `request`, print the reply (as JSON or as "key: value"
+// lines) and map it to an exit code: 0 ok, 1 propriod refused, 3 propriod unreachable.
+int run_control_command(const std::string& socket_path, const nlohmann::json& request, bool json_output,
+                        int timeout_ms, std::FILE* out, std::FILE* err);
 
 }  // namespace proprio::daemon
