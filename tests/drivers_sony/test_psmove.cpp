@@ -356,3 +356,34 @@ TEST(PsMoveEncoder, ClampsOutOfRangeValuesAndValidatesInputs) {
   job.calibration.gyro_scale[1] = 0.0f;
   EXPECT_FALSE(job.Validate());
 }
+
+TEST(PsMoveEncoder, CalibrationBlocksRoundTripThroughTheAssembler) {
+  PsMoveImuCalibration want;
+  want.accel_bias = {12.0f, -40.0f, 7.5f};
+  want.accel_scale = {static_cast<float>(sony_test::kG / 4050.0), static_cast<float>(sony_test::kG / 4110.0),
+                      static_cast<float>(sony_test::kG / 3990.0)};
+  want.gyro_scale = {static_cast<float>(kRpm80 / 5400.0), static_cast<float>(kRpm80 / 5350.0),
+                     static_cast<float>(kRpm80 / 5480.0)};
+  std::array<std::array<std::uint8_t, 49>, 3> storage{};
+  PsMoveZcm1CalibrationEncodeJob job;
+  job.calibration = want;
+  for (std::size_t i = 0; i < 3; ++i) job.blocks[i] = storage[i];
+  ASSERT_TRUE(job.Validate());
+  ASSERT_TRUE(job.Run());
+  EXPECT_EQ(storage[2][1], 0x82);
+  PsMoveCalibrationAssembler assembler(PsMoveModel::zcm1);
+  for (const auto& b : storage) ASSERT_EQ(assembler.add_block(b), ParseError::none);
+  PsMoveImuCalibration got;
+  ASSERT_EQ(assembler.decode(got), ParseError::none);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(got.accel_bias[i], want.accel_bias[i], 0.5f);  // readings are whole counts
+    EXPECT_NEAR(got.accel_scale[i] / want.accel_scale[i], 1.0f, 1e-3f);
+    EXPECT_NEAR(got.gyro_scale[i] / want.gyro_scale[i], 1.0f, 1e-3f);
+    EXPECT_EQ(got.gyro_bias[i], 0.0f);
+  }
+  job.calibration.gyro_bias[0] = 3.0f;  // not representable in a ZCM1 blob
+  EXPECT_FALSE(job.Run());
+  job.calibration = want;
+  job.calibration.accel_scale[1] = 1e-6f;  // +-1 g would not fit 16 bits
+  EXPECT_FALSE(job.Validate());
+}

@@ -40,4 +40,21 @@ struct PsMoveZcm1EncodeJob {
   bool Run() const noexcept;
 };
 
+// The three feature 0x10 replies (tags 0x00, 0x01, 0x82) a ZCM1 would send for
+// `calibration`, so a fake Move can answer the real start-up sequence. Inverse of
+// PsMoveCalibrationAssembler: the +-1 g readings sit at bias +- 1 g in counts, the 80 rpm
+// gyro readings at 80 rpm in counts, gyro bias 0 and gyro_fact 1.0. The ZCM1 blob has no
+// gyro bias the decoder uses, so calibration.gyro_bias must be 0 (it is estimated at run time).
+struct PsMoveZcm1CalibrationEncodeJob {
+  // Input.
+  PsMoveImuCalibration calibration = psmove_nominal_calibration(PsMoveModel::zcm1);
+  // Output: three blocks of at least 49 bytes each.
+  std::array<std::span<std::uint8_t>, 3> blocks{};
+
+  // True when every block is large enough, the scales are finite and positive, the
+  // readings fit the 16-bit fields and the gyro bias is 0.
+  [[nodiscard]] bool Validate() const noexcept;
+  bool Run() const noexcept;
+};
+
 }  // namespace proprio::drivers::sony
