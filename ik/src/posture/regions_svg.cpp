@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kPanelPx = 360;       // each panel is square
 constexpr int kMarginPx = 40;
-constexpr int kCells = 90;          // grid resolution per axis
+constexpr int kCells = 180;         // grid resolution per axis
 constexpr float kExtentFrac = 1.6f; // x in [-0.8h, 0.8h], z in [0, 1.6h]
 
 const char* Colour(Posture s) {
@@ -49,18 +49,26 @@ void DrawPanel(std::string& s, const Panel& p, const char* title, Classify class
                Parabola parabola_z, Circle circle_point) {
   const float h = p.h_m;
   const double cell_m = kExtentFrac * h / kCells;
-  for (int i = 0; i < kCells; ++i) {
-    for (int j = 0; j < kCells; ++j) {
+  // One rect per run of equal cells along a row keeps the file small.
+  const double cell_px = cell_m / (kExtentFrac * h) * kPanelPx;
+  for (int j = 0; j < kCells; ++j) {
+    const double z = (j + 0.5) * cell_m;
+    int run_start = 0;
+    Posture run_state = Posture::stand;
+    for (int i = 0; i <= kCells; ++i) {
       const double x = -0.5 * kExtentFrac * h + (i + 0.5) * cell_m;
-      const double z = (j + 0.5) * cell_m;
-      const Posture st = classify(static_cast<float>(x), static_cast<float>(z), h);
+      const Posture st = i < kCells ? classify(static_cast<float>(x), static_cast<float>(z), h)
+                                    : run_state;
+      if (i == 0) run_state = st;
+      if (i < kCells && st == run_state) continue;
       char buf[200];
       std::snprintf(buf, sizeof buf,
-                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n",
-                    p.Px(x - 0.5 * cell_m), p.Py(z + 0.5 * cell_m),
-                    cell_m / (kExtentFrac * h) * kPanelPx + 0.3,
-                    cell_m / (kExtentFrac * h) * kPanelPx + 0.3, Colour(st));
+                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"/>\n",
+                    p.Px(-0.5 * kExtentFrac * h + run_start * cell_m), p.Py(z + 0.5 * cell_m),
+                    (i - run_start) * cell_px + 0.3, cell_px + 0.3, Colour(run_state));
       s += buf;
+      run_start = i;
+      run_state = st;
     }
   }
   // Boundary curves, clipped to the panel.
