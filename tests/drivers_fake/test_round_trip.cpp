@@ -9,6 +9,7 @@
 #include "proprio/drivers/fake/fake_rig.hpp"
 #include "proprio/drivers/fake/scenarios.hpp"
 #include "proprio/drivers/parser_factory.hpp"
+#include "proprio/drivers/sony/psmove_parser.hpp"
 
 using namespace proprio::drivers;
 using namespace proprio::drivers::fake;
@@ -156,8 +157,20 @@ TEST(RoundTrip, PsMoveZcm1ThroughTheRealParser) {
   auto t = rig.open(DeviceRole::left_hand);
   ASSERT_TRUE(t);
   ASSERT_EQ(t->identity().name, "psmove-zcm1");
-  auto parser = parser_for("psmove-zcm1", {});
+  // Start-up reads the three calibration blocks (feature 0x10) before streaming.
+  ParserConfig cfg;
+  for (int k = 0; k < 3; ++k) {
+    std::array<std::uint8_t, 49> buf{};
+    buf[0] = 0x10;
+    const IoResult r = t->get_feature(buf);
+    ASSERT_EQ(r.status, IoStatus::ok) << t->last_error();
+    cfg.feature_reports.emplace_back(buf.begin(), buf.begin() + static_cast<long>(r.bytes));
+  }
+  auto parser = parser_for("psmove-zcm1", cfg);
   if (!parser) GTEST_SKIP() << "SKIPPED LOUDLY: the psmove-zcm1 parser is not available yet";
+  const auto* move = dynamic_cast<const proprio::drivers::sony::PsMoveParser*>(parser.get());
+  ASSERT_NE(move, nullptr);
+  EXPECT_TRUE(move->has_device_calibration());  // the fake's blocks decoded
   const RoundTrip rt = round_trip(*t, *parser, rig.device(DeviceRole::left_hand)->model, 9'000, false);
   std::printf("psmove-zcm1: %llu reports, %llu samples, worst acc %.3f LSB, gyro %.3f LSB, mag %.3f uT, time %.0f ns\n",
               static_cast<unsigned long long>(rt.reports), static_cast<unsigned long long>(rt.samples), rt.worst_acc_lsb, rt.worst_gyr_lsb,

@@ -84,3 +84,17 @@ TEST(Scenarios, MotionIsContinuousIncludingLoopSeams) {
     }
   }
 }
+
+#include "proprio/drivers/fake/motion_factory.hpp"
+
+TEST(MotionFactory, ScenarioNamesBvhPathsAndErrors) {
+  std::string error;
+  auto demo = make_motion_source("", 1.75f, error);
+  ASSERT_TRUE(demo) << error;
+  EXPECT_TRUE(demo->loops());
+  EXPECT_TRUE(make_motion_source("walk", 1.6f, error)) << error;
+  EXPECT_FALSE(make_motion_source("/nonexistent/clip.BVH", 1.75f, error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+  EXPECT_FALSE(make_motion_source("jump", 1.75f, error));
+  EXPECT_NE(error.find("unknown fake scenario"), std::string::npos) << error;
+}

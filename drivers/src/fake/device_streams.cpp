@@ -1,7 +1,11 @@
 #include "proprio/drivers/fake/device_streams.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 #include <glm/gtc/quaternion.hpp>
 
+#include "proprio/drivers/sony/psmove_calibration.hpp"
 #include "proprio/drivers/sony/psmove_encoder.hpp"
 #include "proprio/drivers/sony/psmove_layout.hpp"
 
@@ -74,6 +78,44 @@ ImuModel psmove_zcm1_model() noexcept {
   // Chip pose in the Move: not published; a chip near the grip, axes as the device's.
   m.T_device_imu.position_m = {0.0f, 0.0f, 0.06f};
   return m;
+}
+
+std::vector<std::vector<std::uint8_t>> psmove_zcm1_calibration_blocks() {
+  // Fill the 143-byte blob (block 0 whole, blocks 1 and 2 without their id/tag header).
+  std::array<std::uint8_t, sony::kPsMoveZcm1BlobSize> blob{};
+  auto put = [&](std::size_t offset, int value) {  // u16 offset by 0x8000
+    const auto u = static_cast<std::uint16_t>(value + 0x8000);
+    blob[offset] = static_cast<std::uint8_t>(u & 0xFF);
+    blob[offset + 1] = static_cast<std::uint8_t>(u >> 8);
+  };
+  for (std::size_t at = 4; at < 40; at += 2) put(at, 0);  // six accel vec3 readings
+  for (std::size_t at = 42; at < 48; at += 2) put(at, 0);  // gyro bias
+  for (std::size_t at = 70; at < 96; at += 2) put(at, 0);  // gyro readings at 80 rpm
+  constexpr std::array<std::size_t, 3> kMax{22, 28, 4};
+  constexpr std::array<std::size_t, 3> kMin{10, 34, 16};
+  constexpr std::array<std::size_t, 3> kRot{70, 78, 86};
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    put(kMax[axis] + 2 * axis, 4096);
+    put(kMin[axis] + 2 * axis, -4096);
+    put(kRot[axis] + 2 * axis, 5400);
+    const float fact = 1.0f;
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &fact, sizeof bits);
+    for (std::size_t k = 0; k < 4; ++k) blob[106 + 4 * axis + k] = static_cast<std::uint8_t>((bits >> (8 * k)) & 0xFF);
+  }
+  constexpr std::array<std::uint8_t, 3> kTags{0x00, 0x01, 0x82};
+  constexpr std::size_t kBlock = sony::kPsMoveCalibrationBlockSize;
+  std::vector<std::vector<std::uint8_t>> blocks;
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::vector<std::uint8_t> b(kBlock, 0);
+    const std::size_t from = i == 0 ? 0 : kBlock + (i - 1) * (kBlock - 2);
+    if (i == 0) std::copy_n(blob.begin(), kBlock, b.begin());
+    else std::copy_n(blob.begin() + static_cast<std::ptrdiff_t>(from), kBlock - 2, b.begin() + 2);
+    b[0] = sony::kPsMoveCalibrationId;
+    b[1] = kTags[i];
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
 }
 
 PsMoveReportSource::PsMoveReportSource(const MotionSource& motion, BodyPart part, const ImuModel& model,

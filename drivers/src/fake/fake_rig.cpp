@@ -50,6 +50,7 @@ FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& opt
     d.identity = {"psmove-zcm1", "PlayStation Move ZCM1 (fake)", 0x054c, 0x03d5, Bus::bluetooth, -1,
                   "fa:ce:00:00:00:" + std::to_string(options.seed % 100), "fake:left", DeviceRole::left_hand};
     d.capabilities = {d.model.rate_hz, d.model.acc.range(), d.model.gyr.range(), true, true, true};
+    d.parser_config.feature_reports = psmove_zcm1_calibration_blocks();
   } else {
     devices_[1] = index_device(DeviceRole::left_hand, index_controller_model(), "index-controller",
                                "Valve Index controller (fake)", "controller", "FAKE-LEFT-" + std::to_string(options.seed));
@@ -88,7 +89,9 @@ std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
   to.pacing = options_.speed > 0.0 ? Pacing::real_time : Pacing::as_fast_as_possible;
   to.speed = options_.speed > 0.0 ? options_.speed : 1.0;
   auto t = std::make_unique<FakeHidTransport>(d->identity, std::move(source), to);
-  if (d->identity.name != "psmove-zcm1") {
+  if (d->identity.name == "psmove-zcm1") {
+    t->set_feature_replies(0x10, d->parser_config.feature_reports);  // three blocks, in order
+  } else {
     t->set_feature_replies(0x01, {d->parser_config.feature_reports.front()});
     auto chunks = index_config_chunks(d->parser_config.config_json);
     t->set_feature_replies(0x10, {chunks.front()});

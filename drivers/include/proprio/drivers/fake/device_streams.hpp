@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "proprio/drivers/fake/fake_transport.hpp"
 #include "proprio/drivers/fake/index_encoder.hpp"
@@ -63,5 +64,11 @@ class PsMoveReportSource final : public ReportSource {
 // PS Move ZCM1 model: nominal calibration scales (psmove_calibration.hpp), 12-bit
 // magnetometer at 0.3 uT/count; typical MEMS noise and bias, not measured values.
 [[nodiscard]] ImuModel psmove_zcm1_model() noexcept;
+
+// The three ZCM1 calibration feature reports (0x10, 49 B, tags 0x00, 0x01, 0x82) a fake
+// Move answers during start-up, encoding +-1 g = +-4096 counts with zero bias and 5400
+// counts at 80 rpm (layout: psmove_calibration.hpp), so the parser's decoded scales equal
+// the model's LSBs. The model's bias stays uncalibrated, as on a real Move.
+[[nodiscard]] std::vector<std::vector<std::uint8_t>> psmove_zcm1_calibration_blocks();
 
 }  // namespace proprio::drivers::fake
