@@ -137,10 +137,14 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
 }
 
 void ImuFilter::update_rest(const drivers::ImuSample& s, float dt_s) noexcept {
-  const glm::vec3 dg = s.gyr_radps - rest_gyr_lp_.step(s.gyr_radps, gain_rest_);
+  const glm::vec3& gyr_lp = rest_gyr_lp_.step(s.gyr_radps, gain_rest_);
+  const glm::vec3 dg = s.gyr_radps - gyr_lp;
   const glm::vec3 da = s.acc_mps2 - rest_acc_lp_.step(s.acc_mps2, gain_rest_);
+  // The absolute check keeps a steady spin about the vertical (constant gyro and
+  // accelerometer) from passing as rest: a resting gyro reads only its bias.
   const bool still = glm::dot(dg, dg) < p_.rest_gyr_th_radps * p_.rest_gyr_th_radps &&
-                     glm::dot(da, da) < p_.rest_acc_th_mps2 * p_.rest_acc_th_mps2;
+                     glm::dot(da, da) < p_.rest_acc_th_mps2 * p_.rest_acc_th_mps2 &&
+                     glm::dot(gyr_lp, gyr_lp) < p_.bias_clip_radps * p_.bias_clip_radps;
   rest_time_s_ = still ? rest_time_s_ + dt_s : 0.0f;
   flags_.at_rest = rest_time_s_ >= p_.rest_min_s;
 

@@ -1,0 +1,44 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "proprio/fusion/fast_math.hpp"
+
+namespace proprio::fusion {
+namespace {
+
+TEST(FastMath, Atan2MatchesLibmEverywhere) {
+  float worst = 0.0f;
+  for (int i = 0; i < 3600; ++i) {
+    const float a = static_cast<float>(i) * 0.1f * kDegToRad - kPi;
+    for (const float r : {1e-3f, 1.0f, 50.0f}) {
+      const float y = r * std::sin(a);
+      const float x = r * std::cos(a);
+      worst = std::fmax(worst, std::fabs(wrap_pi(fast_atan2(y, x) - std::atan2(y, x))));
+    }
+  }
+  EXPECT_LT(worst, 2e-5f);
+  EXPECT_EQ(fast_atan2(0.0f, 0.0f), 0.0f);
+}
+
+TEST(FastMath, RotvecToQuatMatchesAngleAxisSmallAndLarge) {
+  for (const float angle : {0.0f, 1e-4f, 0.05f, 0.29f, 0.31f, 2.0f, 3.1f}) {
+    const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
+    const glm::quat q = quat_from_rotvec(axis * angle);
+    const glm::quat ref = glm::angleAxis(angle, axis);
+    EXPECT_NEAR(q.w, ref.w, 1e-6f) << angle;
+    EXPECT_NEAR(q.x, ref.x, 1e-6f) << angle;
+    EXPECT_NEAR(q.y, ref.y, 1e-6f) << angle;
+    EXPECT_NEAR(q.z, ref.z, 1e-6f) << angle;
+  }
+}
+
+TEST(FastMath, DegenerateQuaternionBecomesIdentity) {
+  const glm::quat q = normalized_or_identity(glm::quat(0.0f, 0.0f, 0.0f, 0.0f));
+  EXPECT_EQ(q.w, 1.0f);
+  const glm::quat n = normalized_or_identity(glm::quat(NAN, 0.0f, 0.0f, 0.0f));
+  EXPECT_EQ(n.w, 1.0f);
+}
+
+}  // namespace
+}  // namespace proprio::fusion
