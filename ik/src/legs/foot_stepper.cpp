@@ -76,6 +76,30 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     }
   }
 
+  // A planted foot out of the leg's reach first lifts its heel (the ankle rises, the foot
+  // does not slide); beyond `max_heel_lift_m` it is lifted off the floor: a step.
+  if (in.leg_length_m > 0.0f) {
+    for (std::size_t f = 0; f < 2; ++f) {
+      auto& foot = feet_[f];
+      if (!foot.planted) continue;
+      const float horiz = glm::length(Flat(in.hip_m[f] - foot.ankle_m));
+      float y = in.ankle_height_m;
+      if (horiz < in.leg_length_m) {
+        y = std::max(y, in.hip_m[f].y - std::sqrt(in.leg_length_m * in.leg_length_m - horiz * horiz));
+      }
+      if (horiz < in.leg_length_m && y <= in.ankle_height_m + p_.max_heel_lift_m * in.scale) {
+        foot.ankle_m.y = y;
+      } else {
+        foot.planted = false;
+        foot.phase = 0.0f;
+        foot.from_m = foot.ankle_m;
+        foot.from_yaw_rad = foot.yaw_rad;
+        last_swung_ = static_cast<int>(f);
+        any_swing = true;
+      }
+    }
+  }
+
   // Start a step: only from double support, the foot that is worst off first.
   if (!any_swing) {
     const glm::vec3 mid = SupportCentre(in.heading_rad, in.scale);

@@ -27,7 +27,7 @@ bool NaivePlacementJob::Run() const noexcept {
   const BodyDimensions& b = *body;
   const glm::quat q_head = glm::normalize(input->head.pose.orientation);
   const glm::vec3 head = input->head.pose.transform_point(head_joint_in_headset_m);
-  const glm::quat q_yaw = YawRotation(YawOf(q_head));
+  const glm::quat q_yaw = HeadingRotation(HeadingOf(q_head));
   const glm::vec3 right = q_yaw * glm::vec3(1.0f, 0.0f, 0.0f);
   const glm::vec3 fwd = q_yaw * glm::vec3(0.0f, 0.0f, -1.0f);
   const glm::vec3 up{0.0f, 1.0f, 0.0f};

@@ -56,7 +56,7 @@ PelvisOutput PlacePelvis(const PelvisParams& p, const PelvisInput& in) noexcept 
   const glm::vec3 trunk = in.neck_m - out.pelvis_m;
   out.trunk_tilt_rad = std::acos(std::clamp(trunk.y / std::max(glm::length(trunk), 1e-4f), -1.0f, 1.0f));
   // Hip angle: the pelvis takes a share of the trunk's tilt (about the heading's right axis).
-  const glm::quat yaw = YawRotation(in.heading_rad);
+  const glm::quat yaw = HeadingRotation(in.heading_rad);
   const glm::vec3 trunk_dir = SafeNormalize(trunk, glm::vec3(0.0f, 1.0f, 0.0f));
   const glm::vec3 tilted = SafeNormalize(glm::mix(glm::vec3(0.0f, 1.0f, 0.0f), trunk_dir, p.hip_tilt_share),
                                          glm::vec3(0.0f, 1.0f, 0.0f));

@@ -20,7 +20,7 @@ float WrapPi(float a) noexcept {
   return a - 3.14159265359f;
 }
 
-float YawOf(const glm::quat& q) noexcept {
+float HeadingOf(const glm::quat& q) noexcept {
   const glm::vec3 f0 = q * glm::vec3(0.0f, 0.0f, -1.0f);
   const glm::vec3 u = q * glm::vec3(0.0f, 1.0f, 0.0f);
   // Pitched down (or up), the up axis leans forward (or back): subtracting f.y * up keeps
@@ -30,7 +30,7 @@ float YawOf(const glm::quat& q) noexcept {
   return std::atan2(-f.x, -f.z);
 }
 
-glm::quat YawRotation(float yaw_rad) noexcept {
+glm::quat HeadingRotation(float yaw_rad) noexcept {
   return glm::angleAxis(yaw_rad, glm::vec3(0.0f, 1.0f, 0.0f));
 }
 

@@ -44,7 +44,9 @@ BodyDimensions MakeBodyDimensions(float height_m, float wrist_span_m) noexcept {
   b.hip_half_width_m = kHipHalfWidth * H;
   b.ankle_height_m = kAnkle * H;
   b.foot_length_m = kFoot * H;
-  const float leg = b.pelvis_height_m - b.hip_drop_m - b.ankle_height_m;
+  // Legs 1 % longer than the standing hip-ankle distance: knees are never locked
+  // straight, so a planted foot stays in reach while the body sways ~12 cm.
+  const float leg = 1.01f * (b.pelvis_height_m - b.hip_drop_m - b.ankle_height_m);
   b.thigh_m = 0.5f * leg;
   b.shin_m = 0.5f * leg;
   b.shoulder_drop_m = kShoulderDrop * H;

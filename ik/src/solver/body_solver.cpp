@@ -113,9 +113,9 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   hi.left_valid = hand_ok[0];
   hi.right_valid = hand_ok[1];
   HeadingOutput ho;
-  if (!heading_.Run(hi, ho)) ho.heading_rad = YawOf(q_head);
+  if (!heading_.Run(hi, ho)) ho.heading_rad = HeadingOf(q_head);
   const float heading = ho.heading_rad;
-  const glm::quat q_yaw = YawRotation(heading);
+  const glm::quat q_yaw = HeadingRotation(heading);
   const glm::vec3 fwd = q_yaw * glm::vec3(0.0f, 0.0f, -1.0f);
   const glm::vec3 right = q_yaw * glm::vec3(1.0f, 0.0f, 0.0f);
 
@@ -175,14 +175,14 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   const glm::vec3 pelvis = spine_m_[0];
 
   // 7. Arms: chest turned partly towards the gaze and the hands.
-  const float head_yaw_off = WrapPi(YawOf(q_head) - heading);
+  const float head_yaw_off = WrapPi(HeadingOf(q_head) - heading);
   float hands_yaw_off = 0.0f;
   if (hand_ok[0] && hand_ok[1]) {
     const glm::vec3 mid = Flat(0.5f * (wrist[0] + wrist[1]) - pelvis);
     if (glm::dot(mid, fwd) > 0.1f) hands_yaw_off = WrapPi(std::atan2(-mid.x, -mid.z) - heading);
   }
   const float chest_yaw = heading + std::clamp(cfg_.chest_twist_share * (head_yaw_off + hands_yaw_off), -0.6f, 0.6f);
-  const glm::quat q_chest = BoneOrientation(YawRotation(chest_yaw), up, spine_m_[4] - spine_m_[2]);
+  const glm::quat q_chest = BoneOrientation(HeadingRotation(chest_yaw), up, spine_m_[4] - spine_m_[2]);
   std::array<ArmOutput, 2> arm{};
   for (std::size_t s = 0; s < 2; ++s) {
     ArmInput ai;
@@ -222,6 +222,11 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   si.heading_rad = heading;
   si.ankle_height_m = b.ankle_height_m;
   si.scale = scale;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const float side = s == 0 ? -1.0f : 1.0f;
+    si.hip_m[s] = pelvis + po.orientation * glm::vec3(side * b.hip_half_width_m, -b.hip_drop_m, 0.0f);
+  }
+  si.leg_length_m = 0.999f * (b.thigh_m + b.shin_m);
   StepperOutput so;
   stepper_.Run(si, so);
   std::array<glm::vec3, kBoneCount> p{};
@@ -238,7 +243,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
     p[index(Bone::leftLowerArm) + o] = arm[s].elbow_m;
     p[index(Bone::leftHand) + o] = arm[s].wrist_m;
     const float side = s == 0 ? -1.0f : 1.0f;
-    const glm::vec3 hip = pelvis + po.orientation * glm::vec3(side * b.hip_half_width_m, -b.hip_drop_m, 0.0f);
+    const glm::vec3 hip = si.hip_m[s];
     const glm::vec3 foot_fwd{-std::sin(so.foot_yaw_rad[s]), 0.0f, -std::cos(so.foot_yaw_rad[s])};
     TwoBoneInput leg;
     leg.root_m = hip;

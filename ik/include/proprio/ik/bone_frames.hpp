@@ -8,10 +8,10 @@ namespace proprio::ik {
 
 // Yaw (radians, about +Y, 0 = facing -Z) of an orientation's forward (-Z) axis; stays
 // defined when looking straight up or down (the up axis then supplies the heading).
-[[nodiscard]] float YawOf(const glm::quat& q) noexcept;
+[[nodiscard]] float HeadingOf(const glm::quat& q) noexcept;
 
 // Rotation about +Y by yaw_rad.
-[[nodiscard]] glm::quat YawRotation(float yaw_rad) noexcept;
+[[nodiscard]] glm::quat HeadingRotation(float yaw_rad) noexcept;
 
 // World orientation of a bone whose rest direction (in the heading frame `q_heading`) is
 // `rest_dir` and whose current world direction is `dir`: the shortest arc from the rest

@@ -21,6 +21,7 @@ struct StepperParams {
   float turn_threshold_rad = 0.52f;   // foot yaw this far from the heading -> step (30 deg)
   float swing_time_s = 0.36f;
   float lift_m = 0.06f;               // ankle lift at mid-swing
+  float max_heel_lift_m = 0.07f;      // a planted foot out of reach may raise its ankle this much
   float walk_speed_mps = 0.35f;       // balance-point speed above which the gait is `walk`
   float lead_time_s = 0.30f;          // place the swing foot where the body is going
 };
@@ -44,6 +45,10 @@ struct StepperInput {
   glm::vec3 velocity_mps{0.0f};
   float heading_rad = 0.0f;  // pelvis heading
   float ankle_height_m = 0.08f;  // ankle joint above the floor when planted
+  // Femur heads and leg length: a planted foot the leg cannot reach raises its heel, then
+  // is lifted (a step) rather than dragged, so "planted" always means "not sliding".
+  std::array<glm::vec3, 2> hip_m{};
+  float leg_length_m = 0.0f;     // 0 = no reach check
   float scale = 1.0f;            // body height / 1.75 m: thresholds scale with the body
 };
 

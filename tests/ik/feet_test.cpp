@@ -1,0 +1,128 @@
+// Feet: planted feet never slide, standing sway and crouching do not make steps, ankles
+// never go through the floor, and walking steps the feet along with the body.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "proprio/ik/body_solver.hpp"
+
+namespace proprio::ik {
+namespace {
+
+constexpr std::int64_t kFrameNs = 11'111'111;  // 90 Hz
+
+BodySolverConfig MarkerConfig() {
+  BodySolverConfig cfg;
+  cfg.head_joint_in_headset_m = glm::vec3(0.0f);
+  cfg.right_hand = OffsetFor(ControllerModel::wrist_marker);
+  cfg.left_hand = Mirrored(cfg.right_hand);
+  cfg.auto_tpose = false;
+  return cfg;
+}
+
+BodyInput Frame(int f, const glm::vec3& head, const BodyDimensions& b) {
+  BodyInput in;
+  in.t_ns = 1'000'000'000 + f * kFrameNs;
+  in.head = {{head, glm::quat(1, 0, 0, 0)}, true, false};
+  const float hand_y = head.y - (b.head_joint_height_m - 0.48f * b.height_m);
+  in.left_hand = {{head + glm::vec3(-0.2f, hand_y - head.y, 0.0f), glm::quat(1, 0, 0, 0)}, true, false};
+  in.right_hand = {{head + glm::vec3(0.2f, hand_y - head.y, 0.0f), glm::quat(1, 0, 0, 0)}, true, false};
+  return in;
+}
+
+struct FootTrack {
+  glm::vec3 planted_at{0.0f};
+  bool was_planted = false;
+  float max_slide_m = 0.0f;
+  int steps = 0;
+  void Update(bool planted, const glm::vec3& ankle) {
+    if (planted && was_planted) {
+      max_slide_m = std::max(max_slide_m, glm::length(glm::vec2(ankle.x - planted_at.x, ankle.z - planted_at.z)));
+    } else if (planted) {
+      planted_at = ankle;
+    } else if (was_planted) {
+      ++steps;
+    }
+    was_planted = planted;
+  }
+};
+
+TEST(Feet, SwayAndCrouchKeepFeetPlanted) {
+  BodySolver solver(MarkerConfig());
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  FootTrack track[2];
+  float min_ankle_y = 10.0f, max_knee_flex_proxy = 0.0f;
+  for (int f = 0; f < 900; ++f) {  // 10 s
+    const float t = static_cast<float>(f) / 90.0f;
+    glm::vec3 head{0.03f * std::sin(1.3f * t), b.head_joint_height_m, 0.02f * std::sin(0.9f * t)};
+    if (t > 4.0f && t < 8.0f) head.y -= 0.35f * b.height_m * std::sin(3.14159f * (t - 4.0f) / 4.0f);
+    ASSERT_TRUE(solver.Run(Frame(f, head, b), out));
+    for (int s = 0; s < 2; ++s) {
+      const glm::vec3 ankle = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
+      track[s].Update(solver.diagnostics().foot_planted[static_cast<std::size_t>(s)], ankle);
+      min_ankle_y = std::min(min_ankle_y, ankle.y);
+    }
+    const glm::vec3 hip = out.joints_world[index(Bone::leftUpperLeg)].position_m;
+    const glm::vec3 ankle = out.joints_world[index(Bone::leftFoot)].position_m;
+    max_knee_flex_proxy = std::max(max_knee_flex_proxy, (b.thigh_m + b.shin_m) - glm::length(hip - ankle));
+  }
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(track[s].steps, 0) << "side " << s;
+    EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
+  }
+  EXPECT_GE(min_ankle_y, b.ankle_height_m - 1e-4f);
+  EXPECT_GT(max_knee_flex_proxy, 0.2f) << "the crouch bends the knees";
+}
+
+TEST(Feet, WalkingStepsWithoutSlidingWhilePlanted) {
+  BodySolver solver(MarkerConfig());
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  FootTrack track[2];
+  glm::vec3 head{0.0f, b.head_joint_height_m, 0.0f};
+  bool walked = false;
+  for (int f = 0; f < 450; ++f) {  // 1 s still, then 4 s forward at 1 m/s
+    const float t = static_cast<float>(f) / 90.0f;
+    if (t > 1.0f) head.z -= 1.0f / 90.0f;
+    head.x = 0.02f * std::sin(6.0f * t);
+    ASSERT_TRUE(solver.Run(Frame(f, head, b), out));
+    walked |= solver.diagnostics().gait == GaitState::walk;
+    for (int s = 0; s < 2; ++s) {
+      const glm::vec3 ankle = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
+      track[s].Update(solver.diagnostics().foot_planted[static_cast<std::size_t>(s)], ankle);
+      EXPECT_GE(ankle.y, b.ankle_height_m - 1e-4f);
+    }
+  }
+  EXPECT_TRUE(walked);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GE(track[s].steps, 3) << "side " << s;
+    EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
+  }
+  // The feet came along: both within a stride of the pelvis at the end.
+  const glm::vec3 pelvis = out.joints_world[index(Bone::hips)].position_m;
+  for (Bone foot : {Bone::leftFoot, Bone::rightFoot}) {
+    const glm::vec3 a = out.joints_world[index(foot)].position_m;
+    EXPECT_LT(std::hypot(a.x - pelvis.x, a.z - pelvis.z), 0.6f);
+  }
+}
+
+TEST(BodySolver, RejectsMissingHeadAndStaysFiniteWithoutHands) {
+  BodySolver solver(MarkerConfig());
+  BodyOutput out;
+  BodyInput in;
+  in.t_ns = 5;
+  EXPECT_FALSE(solver.Validate(in));
+  EXPECT_FALSE(solver.Run(in, out));
+  in.head = {{glm::vec3(0.0f, 1.6f, 0.0f), glm::quat(1, 0, 0, 0)}, true, false};
+  ASSERT_TRUE(solver.Run(in, out));  // hands invalid: arms hang
+  for (const Pose& p : out.joints_world) {
+    EXPECT_TRUE(std::isfinite(p.position_m.x + p.position_m.y + p.position_m.z));
+  }
+  EXPECT_NEAR(glm::length(out.joints_world[index(Bone::head)].position_m - in.head.pose.position_m), 0.0f, 1e-6f);
+  EXPECT_EQ(out.joint_flags[index(Bone::leftHand)] & kJointTracked, 0u);
+}
+
+}  // namespace
+}  // namespace proprio::ik
