@@ -183,3 +183,38 @@ TEST(RoundTrip, PsMoveZcm1ThroughTheRealParser) {
   EXPECT_LE(rt.worst_dt_ns, 1000.0);  // 1 us device clock
   EXPECT_EQ(parser->stats().lost, 0u);
 }
+
+#include "proprio/drivers/valve/valve_config.hpp"
+
+// The fake's IMU mounting is the inverse of what parser + fusion apply: rotating parsed
+// samples by the config's R_device_imu gives the device-frame specific force, which for a
+// level device at rest (the calibration T-pose) is +9.81 m/s^2 along device +Y.
+TEST(RoundTrip, ConfigMountingUndoesTheChipRotation) {
+  FakeRig rig = demo_rig(21);
+  for (DeviceRole role : {DeviceRole::head, DeviceRole::right_hand}) {
+    const FakeDeviceSpec* spec = rig.device(role);
+    proprio::drivers::valve::ImuCalibration cal;
+    proprio::drivers::valve::ImuPose pose;
+    std::string error;
+    ASSERT_TRUE(proprio::drivers::valve::apply_config_json(spec->parser_config.config_json, cal, pose, error)) << error;
+    ASSERT_TRUE(pose.valid);
+    EXPECT_NEAR(glm::length(pose.p_device_imu_m - spec->model.T_device_imu.position_m), 0.0f, 1e-6f);
+    auto t = rig.open(role);
+    auto parser = parser_for(spec->identity.name.c_str(), read_index_config(*t));
+    ASSERT_TRUE(parser);
+    std::array<std::uint8_t, 64> buf{};
+    ParsedReport out;
+    glm::dvec3 sum{0.0};
+    int n = 0;
+    while (n < 200) {  // within the still T-pose (the first 2 s)
+      const IoResult r = t->read_input(buf, 0);
+      ASSERT_EQ(r.status, IoStatus::ok);
+      parser->parse(std::span(buf.data(), r.bytes), out);
+      for (std::size_t i = 0; i < out.count; ++i, ++n) sum += glm::dvec3(pose.R_device_imu * out.samples[i].acc_mps2);
+    }
+    const glm::dvec3 mean = sum / double(n);
+    EXPECT_NEAR(mean.x, 0.0, 0.02) << spec->identity.name;
+    EXPECT_NEAR(mean.y, 9.80665, 0.02) << spec->identity.name;
+    EXPECT_NEAR(mean.z, 0.0, 0.02) << spec->identity.name;
+  }
+}
