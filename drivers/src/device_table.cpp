@@ -72,14 +72,14 @@ constexpr std::array kTable{
     DeviceTableEntry{0x054c, 0x0c5e, kUsb, -1, "", "", "Sony PS Move (ZCM2) on USB", R::unknown, kMoveZcm2,
                      "USB is for pairing only: connect it over Bluetooth to stream"},
     // --- Sony PS VR processor unit: interface 4 = sensors, 5 = control ---
-    DeviceTableEntry{0x054c, 0x09af, kUsb, 4, "", "psvr", "Sony PS VR headset (sensors)", R::head, kPsvr, ""},
+    DeviceTableEntry{0x054c, 0x09af, kUsb, 4, "", "psvr", "Sony PS VR headset (sensors)", R::head, kPsvr, "", 5},
     DeviceTableEntry{0x054c, 0x09af, kUsb, 5, "", "", "Sony PS VR headset (control)", R::head, kPsvr,
                      "control interface (power, VR mode, calibration pages)"},
     // --- Nintendo Joy-Con (Bluetooth HID) ---
     DeviceTableEntry{0x057e, 0x2006, kBt, -1, "", "joycon-left", "Nintendo Joy-Con (L)", R::left_hand, kJoyCon, ""},
     DeviceTableEntry{0x057e, 0x2007, kBt, -1, "", "joycon-right", "Nintendo Joy-Con (R)", R::right_hand, kJoyCon, ""},
     // --- Razer Hydra: interface 0 = data, 1 = commands (feature reports) ---
-    DeviceTableEntry{0x1532, 0x0300, kUsb, 0, "", "hydra", "Razer Hydra", R::unknown, kHydra, ""},
+    DeviceTableEntry{0x1532, 0x0300, kUsb, 0, "", "hydra", "Razer Hydra", R::unknown, kHydra, "", 1},
     DeviceTableEntry{0x1532, 0x0300, kUsb, 1, "", "", "Razer Hydra (commands)", R::unknown, kHydra,
                      "command interface (motion-mode feature report)"},
 };

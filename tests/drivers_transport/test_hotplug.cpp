@@ -30,8 +30,12 @@ struct Bench {
   bool refuse_open = false;
   pt::TestDeps test_deps;
 
-  std::shared_ptr<pt::TransportScript> device(const std::string& serial) {
-    auto& s = devices[serial];
+  // One script per function: serial, plus "/ifN" when the identity has an interface.
+  static std::string key_of(const pd::DeviceIdentity& id) {
+    return id.interface_number < 0 ? id.serial : id.serial + "/if" + std::to_string(id.interface_number);
+  }
+  std::shared_ptr<pt::TransportScript> device(const std::string& key) {
+    auto& s = devices[key];
     if (!s) {
       s = std::make_shared<pt::TransportScript>();
       s->feature_replies[0x10] = {0x10, 0x01};
@@ -46,7 +50,7 @@ struct Bench {
         error = "cannot open " + id.path + ": permission denied (see proprio devices)";
         return nullptr;
       }
-      return std::make_unique<pt::ScriptedTransport>(device(id.serial), id);
+      return std::make_unique<pt::ScriptedTransport>(device(key_of(id)), id);
     };
     pd::SessionOptions so;
     so.stall_timeout_ns = 0;
@@ -253,4 +257,62 @@ TEST(Hotplug, UdevEventsAreClassifiedAgainstTheTable) {
   rm.info.devnode = "/dev/hidraw3";
   m.handle(rm, kMs);
   EXPECT_EQ(m.slots()[0]->state, pd::SlotState::absent);
+}
+
+namespace {
+pd::HotplugEvent psvr_event(int interface_number, const std::string& node) {
+  pd::HotplugEvent ev;
+  ev.info.devnode = node;
+  ev.info.vid = 0x054c;
+  ev.info.pid = 0x09af;
+  ev.info.interface_number = interface_number;
+  ev.info.hid_phys = "usb-0000:00:14.0-4/input" + std::to_string(interface_number);
+  ev.info.serial = "PSVR-1";
+  return ev;
+}
+}  // namespace
+
+TEST(Hotplug, ControlInterfaceTakesTheRequestsAndMayArriveSecond) {
+  Bench b;
+  auto m = b.manager();
+  m.handle(psvr_event(4, "/dev/hidraw4"), 0);  // sensor interface first
+  ASSERT_EQ(m.slots().size(), 1u);
+  const pd::DeviceSlot& slot = *m.slots()[0];
+  EXPECT_EQ(slot.state, pd::SlotState::waiting);
+  EXPECT_EQ(slot.failed_attempts, 0) << "waiting for a sibling is not a failure";
+  EXPECT_NE(slot.last_error.find("waiting for its control interface 5"), std::string::npos) << slot.last_error;
+  EXPECT_EQ(b.opens, 0);
+
+  // Another PS VR's control interface (different USB path) must not be paired with it.
+  pd::HotplugEvent other = psvr_event(5, "/dev/hidraw8");
+  other.info.hid_phys = "usb-0000:00:14.0-9/input5";
+  m.handle(other, kMs);
+  EXPECT_EQ(slot.state, pd::SlotState::waiting);
+
+  m.handle(psvr_event(5, "/dev/hidraw5"), 2 * kMs);
+  // The test parser factory only knows "test-imu", so the start fails at the parser, after
+  // every request went to the control interface and none to the sensor interface.
+  const auto control = b.devices.at("PSVR-1/if5");
+  const auto sensor = b.devices.at("PSVR-1/if4");
+  EXPECT_EQ(control->count('S'), 1u);
+  EXPECT_EQ(control->count('G'), 1u);
+  EXPECT_EQ(control->count('W'), 1u);
+  EXPECT_EQ(sensor->calls.size(), 0u);
+  EXPECT_NE(slot.last_error.find("cannot build the 'psvr' decoder"), std::string::npos) << slot.last_error;
+}
+
+TEST(Hotplug, SiblingLookupUsesUsbPathOrBusAddress) {
+  std::vector<pd::HidrawInfo> nodes;
+  pd::HidrawInfo a = psvr_event(4, "/dev/hidraw4").info;
+  pd::HidrawInfo b = psvr_event(5, "/dev/hidraw5").info;
+  nodes.push_back(b);
+  EXPECT_EQ(pd::find_sibling(nodes, a, 5), &nodes[0]);
+  EXPECT_EQ(pd::find_sibling(nodes, a, 6), nullptr);
+  nodes[0].hid_phys.clear();
+  EXPECT_EQ(pd::find_sibling(nodes, a, 5), nullptr);
+  a.usb_busnum = nodes[0].usb_busnum = 1;
+  a.usb_devnum = nodes[0].usb_devnum = 7;
+  EXPECT_EQ(pd::find_sibling(nodes, a, 5), &nodes[0]);
+  nodes[0].pid = 0x05c4;
+  EXPECT_EQ(pd::find_sibling(nodes, a, 5), nullptr);
 }

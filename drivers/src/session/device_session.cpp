@@ -47,7 +47,11 @@ const char* to_string(SessionState state) noexcept {
 }
 
 DeviceSession::DeviceSession(std::unique_ptr<HidTransport> transport, SessionDeps deps, SessionOptions options)
-    : transport_(std::move(transport)), deps_(std::move(deps)), options_(options) {
+    : DeviceSession(std::move(transport), nullptr, std::move(deps), options) {}
+
+DeviceSession::DeviceSession(std::unique_ptr<HidTransport> transport, std::unique_ptr<HidTransport> control,
+                             SessionDeps deps, SessionOptions options)
+    : transport_(std::move(transport)), control_(std::move(control)), deps_(std::move(deps)), options_(options) {
   if (!deps_.make_parser) deps_.make_parser = &drivers::make_parser;
   if (!deps_.sleep_ms) deps_.sleep_ms = &real_sleep_ms;
   options_.step_attempts = std::max(options_.step_attempts, 1);
@@ -72,12 +76,12 @@ IoResult DeviceSession::attempt(const ControlStep& step, std::vector<std::uint8_
       sleep(options_.retry_wait_ms);
     }
     switch (step.kind) {
-      case ControlKind::send_feature: r = transport_->send_feature(step.bytes); break;
-      case ControlKind::write_output: r = transport_->write_output(step.bytes); break;
+      case ControlKind::send_feature: r = requests().send_feature(step.bytes); break;
+      case ControlKind::write_output: r = requests().write_output(step.bytes); break;
       case ControlKind::get_feature:
         reply.assign(std::max<std::size_t>(step.bytes.size(), 1), 0);
         reply[0] = step.bytes.empty() ? 0 : step.bytes[0];
-        r = transport_->get_feature(reply);
+        r = requests().get_feature(reply);
         if (r.status == IoStatus::ok) reply.resize(std::min(r.bytes, reply.size()));
         break;
       case ControlKind::wait_ms: break;
@@ -118,7 +122,7 @@ bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::si
   std::snprintf(where, sizeof where, "%.*s step %zu/%zu", static_cast<int>(phase.size()), phase.data(), index + 1,
                 count);
   const std::string why = step.why.empty() ? std::string(kind_name(step.kind)) : std::string(step.why);
-  const char* detail = transport_->last_error();
+  const char* detail = requests().last_error();
   std::string line = describe(identity()) + ": " + where + " '" + why + "' ";
   if (!trouble.empty()) {
     line += trouble;

@@ -68,21 +68,40 @@ DeviceSlot& HotplugManager::slot_for(const std::string& key, const DeviceIdentit
 }
 
 void HotplugManager::handle(const HotplugEvent& event, std::int64_t now_ns) {
+  const std::string& devnode = event.info.devnode;
+  std::erase_if(nodes_, [&](const HidrawInfo& n) { return n.devnode == devnode; });
   if (event.action == HotplugEvent::Action::remove) {
-    remove_path(event.info.devnode, now_ns);
+    remove_path(devnode, now_ns);
     return;
   }
+  nodes_.push_back(event.info);
   const EnumeratedDevice device = classify(event.info);
-  if (device.entry == nullptr || device.entry->parser.empty()) return;  // not something we stream from
-  add(make_identity(device), stable_key(device.info), now_ns);
+  if (device.entry != nullptr && !device.entry->parser.empty()) {
+    add_impl(make_identity(device), stable_key(device.info), now_ns, &device.info, device.entry->control_interface);
+  }
+  // A sibling may be what a waiting device needed: try those now rather than at the next tick.
+  for (auto& s : slots_) {
+    if (s->state == SlotState::waiting && s->control_interface >= 0 && s->failed_attempts == 0 &&
+        find_sibling(nodes_, s->node, s->control_interface) != nullptr) {
+      try_start(*s, now_ns);
+    }
+  }
 }
 
 void HotplugManager::add(const DeviceIdentity& identity, const std::string& key, std::int64_t now_ns) {
+  add_impl(identity, key, now_ns, nullptr, -1);
+}
+
+void HotplugManager::add_impl(const DeviceIdentity& identity, const std::string& key, std::int64_t now_ns,
+                              const HidrawInfo* node, int control_interface) {
   DeviceSlot& slot = slot_for(key, identity);
   if (slot.state == SlotState::running && slot.identity.path == identity.path) return;  // duplicate add
   slot.session.reset();  // a re-add under a new node replaces a session whose remove we missed
   slot.identity = identity;
   slot.identity.role = slot.role;
+  slot.control_interface = control_interface;
+  slot.node = node != nullptr ? *node : HidrawInfo{};
+  slot.control_path.clear();
   // Forget removals outside the window, then decide whether this device is flapping.
   while (!slot.removals_ns.empty() && now_ns - slot.removals_ns.front() > options_.flap_window_ns) {
     slot.removals_ns.pop_front();
@@ -102,7 +121,12 @@ void HotplugManager::add(const DeviceIdentity& identity, const std::string& key,
 
 void HotplugManager::remove_path(const std::string& path, std::int64_t now_ns) {
   for (auto& s : slots_) {
-    if (s->state != SlotState::absent && s->identity.path == path) on_gone(*s, now_ns);
+    if (s->state == SlotState::absent) continue;
+    if (s->identity.path == path) {
+      on_gone(*s, now_ns);
+    } else if (s->state == SlotState::running && s->control_path == path) {
+      schedule_retry(*s, now_ns, slot_name(*s) + ": its control interface " + path + " was removed");
+    }
   }
 }
 
@@ -126,14 +150,42 @@ void HotplugManager::schedule_retry(DeviceSlot& slot, std::int64_t now_ns, std::
   log(slot.last_error + "; retrying in " + seconds(delay));
 }
 
+std::unique_ptr<HidTransport> HotplugManager::open_control(DeviceSlot& slot, std::int64_t now_ns) {
+  const HidrawInfo* sibling = find_sibling(nodes_, slot.node, slot.control_interface);
+  if (sibling == nullptr) {
+    // udev announces interfaces one by one; the control one may simply not be here yet.
+    slot.state = SlotState::waiting;
+    slot.next_attempt_ns = now_ns + options_.backoff_initial_ns;
+    slot.last_error = slot_name(slot) + ": waiting for its control interface " +
+                      std::to_string(slot.control_interface);
+    return nullptr;
+  }
+  DeviceIdentity control = make_identity(classify(*sibling));
+  std::string error;
+  std::unique_ptr<HidTransport> transport = factory_(control, error);
+  if (!transport) {
+    schedule_retry(slot, now_ns, slot_name(slot) + ": control interface " + sibling->devnode + ": " +
+                                     (error.empty() ? std::string("cannot open") : error));
+    return nullptr;
+  }
+  slot.control_path = sibling->devnode;
+  return transport;
+}
+
 void HotplugManager::try_start(DeviceSlot& slot, std::int64_t now_ns) {
+  std::unique_ptr<HidTransport> control;
+  if (slot.control_interface >= 0) {
+    control = open_control(slot, now_ns);
+    if (!control) return;
+  }
   std::string error;
   std::unique_ptr<HidTransport> transport = factory_(slot.identity, error);
   if (!transport) {
     schedule_retry(slot, now_ns, slot_name(slot) + ": " + (error.empty() ? std::string("cannot open") : error));
     return;
   }
-  auto session = std::make_unique<DeviceSession>(std::move(transport), session_deps_, session_options_);
+  auto session = std::make_unique<DeviceSession>(std::move(transport), std::move(control), session_deps_,
+                                                 session_options_);
   if (!session->start(now_ns)) {
     schedule_retry(slot, now_ns, session->reason());
     return;

@@ -146,6 +146,26 @@ EnumeratedDevice classify(HidrawInfo info) noexcept {
   return out;
 }
 
+namespace {
+// "usb-0000:00:14.0-2/input4" -> "usb-0000:00:14.0-2".
+std::string_view usb_path(std::string_view hid_phys) noexcept {
+  const auto pos = hid_phys.rfind("/input");
+  return pos == std::string_view::npos ? std::string_view{} : hid_phys.substr(0, pos);
+}
+}  // namespace
+
+const HidrawInfo* find_sibling(const std::vector<HidrawInfo>& nodes, const HidrawInfo& of,
+                               int interface_number) noexcept {
+  const std::string_view path = usb_path(of.hid_phys);
+  for (const HidrawInfo& n : nodes) {
+    if (n.vid != of.vid || n.pid != of.pid || n.bus != of.bus || n.interface_number != interface_number) continue;
+    const bool same_path = !path.empty() && usb_path(n.hid_phys) == path;
+    const bool same_usb = of.usb_busnum >= 0 && n.usb_busnum == of.usb_busnum && n.usb_devnum == of.usb_devnum;
+    if (same_path || same_usb) return &n;
+  }
+  return nullptr;
+}
+
 DeviceIdentity make_identity(const EnumeratedDevice& device) {
   DeviceIdentity id;
   const HidrawInfo& info = device.info;

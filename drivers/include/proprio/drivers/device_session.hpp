@@ -75,6 +75,11 @@ class DeviceSession {
 
   explicit DeviceSession(std::unique_ptr<HidTransport> transport, SessionDeps deps = {},
                          SessionOptions options = {});
+  // `control` (may be null) receives the start-up and keep-alive requests when the device
+  // takes them on another interface (PS VR control, Hydra commands); reports are read
+  // from `transport`.
+  DeviceSession(std::unique_ptr<HidTransport> transport, std::unique_ptr<HidTransport> control, SessionDeps deps,
+                SessionOptions options);
 
   // Plays the start-up sequence, collects the feature reports it reads into the parser
   // config, builds the parser. False (state failed, reason() says why in one line) on
@@ -99,7 +104,10 @@ class DeviceSession {
   void fail(SessionState state, std::string reason) noexcept;
   void sleep(std::uint32_t ms);
 
+  HidTransport& requests() noexcept { return control_ ? *control_ : *transport_; }
+
   std::unique_ptr<HidTransport> transport_;
+  std::unique_ptr<HidTransport> control_;
   SessionDeps deps_;
   SessionOptions options_;
   const DeviceProtocol* protocol_ = nullptr;

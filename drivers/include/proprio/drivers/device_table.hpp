@@ -34,6 +34,8 @@ struct DeviceTableEntry {
   DeviceRole role_hint = DeviceRole::unknown;
   DeviceTableCaps caps{};
   std::string_view note;           // why it has no parser / what this interface is for
+  int control_interface = -1;      // start-up/keep-alive requests go to this interface of the
+                                   // same USB device (PS VR 5, Hydra 1); -1 = this one
 };
 
 // Every entry, grouped by vendor. USB and Bluetooth appear as separate entries.

@@ -70,6 +70,11 @@ struct EnumeratedDevice {
 
 EnumeratedDevice classify(HidrawInfo info) noexcept;
 
+// Another interface of the same USB device (same IDs and USB path in HID_PHYS, or the same
+// usb bus/device number), e.g. the PS VR control interface next to its sensor interface.
+const HidrawInfo* find_sibling(const std::vector<HidrawInfo>& nodes, const HidrawInfo& of,
+                               int interface_number) noexcept;
+
 // The DeviceIdentity a session opens (name = parser, product, IDs, serial, path, role hint).
 DeviceIdentity make_identity(const EnumeratedDevice& device);
 

@@ -48,6 +48,9 @@ struct DeviceSlot {
   std::string last_error;      // one line, why the last start/stream failed
   std::deque<std::int64_t> removals_ns;  // recent unplug times, for flap detection
   std::uint64_t connects = 0;  // successful starts over the slot's life
+  int control_interface = -1;  // sibling interface that takes the requests (-1: none)
+  HidrawInfo node;             // the data node as udev described it (to find the sibling)
+  std::string control_path;    // the sibling's node while a session uses it
 };
 
 class HotplugManager {
@@ -60,7 +63,8 @@ class HotplugManager {
   HotplugManager(TransportFactory factory, SessionDeps session_deps = {}, HotplugOptions options = {},
                  SessionOptions session_options = {}, Log log = {});
 
-  // Real hidraw nodes: classified against the device table; unsupported ones are ignored.
+  // Real hidraw nodes: classified against the device table; nodes proprio does not stream
+  // from are only remembered (one may be another device's control interface).
   void handle(const HotplugEvent& event, std::int64_t now_ns);
   // Any device by identity (fake devices use this); `key` as stable_key() would give.
   void add(const DeviceIdentity& identity, const std::string& key, std::int64_t now_ns);
@@ -85,6 +89,9 @@ class HotplugManager {
   void schedule_retry(DeviceSlot& slot, std::int64_t now_ns, std::string why);
   void on_gone(DeviceSlot& slot, std::int64_t now_ns);
   void log(const std::string& line) const;
+  void add_impl(const DeviceIdentity& identity, const std::string& key, std::int64_t now_ns,
+                const HidrawInfo* node, int control_interface);
+  std::unique_ptr<HidTransport> open_control(DeviceSlot& slot, std::int64_t now_ns);
 
   TransportFactory factory_;
   SessionDeps session_deps_;
@@ -92,6 +99,7 @@ class HotplugManager {
   SessionOptions session_options_;
   Log log_;
   std::vector<std::unique_ptr<DeviceSlot>> slots_;
+  std::vector<HidrawInfo> nodes_;  // every present hidraw node seen by handle(), any function
 };
 
 }  // namespace proprio::drivers
