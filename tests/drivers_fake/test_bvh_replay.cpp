@@ -189,3 +189,32 @@ TEST(BvhParse, ChannelOrderAndPositionModes) {
 }
 
 }  // namespace
+
+#include "proprio/drivers/fake/imu_synth.hpp"
+#include "proprio/drivers/fake/sensor_model.hpp"
+
+// A walk clip starts mid-stride: the move out of the T-pose must join it without a
+// velocity step, so the synthesised HMD accelerometer stays far from its +-4 g range.
+TEST(BvhReplay, JoinsAMovingClipWithoutAnAccelerationSpike) {
+  const fs::path bvh = proprio::test::shared_dir() / "data/mocap/dataset-2_walk_normal_001.bvh";
+  if (!fs::exists(bvh)) GTEST_SKIP() << "SKIPPED LOUDLY: shared mocap data missing (" << bvh << ")";
+  std::string error;
+  const auto src = BvhMotionSource::load(bvh.string(), error);
+  ASSERT_TRUE(src) << error;
+  const ImuModel m = index_hmd_model();
+  float worst = 0.0f;
+  for (std::int64_t t = 0; t < src->prefix_ns() + 2'000'000'000; t += 1'000'000) {
+    SynthSample s;
+    ImuSynthJob job;
+    job.motion = src.get();
+    job.part = BodyPart::head;
+    job.model = &m;
+    job.t_ns = t;
+    job.out = &s;
+    ASSERT_TRUE(job.Run());
+    ASSERT_FALSE(s.clipped) << "at t=" << t;
+    worst = std::max(worst, std::abs(glm::length(s.truth.acc_mps2) - kGravity_mps2));
+  }
+  std::printf("walk clip join: worst |acc| - g = %.2f m/s^2\n", static_cast<double>(worst));
+  EXPECT_LT(worst, 15.0f);  // a brisk walk reaches ~+-5 m/s^2 vertically
+}

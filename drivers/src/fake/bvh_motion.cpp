@@ -20,10 +20,6 @@ glm::vec3 catmull_rom(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3&
                  (3.0f * p1 - p0 - 3.0f * p2 + p3) * a3);
 }
 
-Pose pose_between(const Pose& a, const Pose& b, float w) {
-  return {a.position_m + (b.position_m - a.position_m) * w, glm::slerp(a.orientation, b.orientation, w)};
-}
-
 }  // namespace
 
 std::unique_ptr<BvhMotionSource> BvhMotionSource::load(const std::string& path, std::string& error,
@@ -89,12 +85,24 @@ bool BvhMotionSource::sample(std::int64_t t_ns, BodyTruth& out) const noexcept {
     return true;
   }
   if (t_ns < prefix_ns()) {
-    const float w = detail::smoother(static_cast<float>(static_cast<double>(t_ns - options_.tpose_hold_ns) /
-                                                        static_cast<double>(options_.tpose_blend_ns)));
+    // Move from the T-pose onto the clip's own trajectory, extrapolated back from frame 0
+    // at its initial velocity, so a clip that starts mid-walk joins without a velocity
+    // step (which would spike, and clip, the synthesised accelerometers).
+    const double blend_s = static_cast<double>(options_.tpose_blend_ns) * 1e-9;
+    const float w = detail::smoother(static_cast<float>(static_cast<double>(t_ns - options_.tpose_hold_ns) * 1e-9 / blend_s));
+    const auto before_s = static_cast<float>(static_cast<double>(t_ns - prefix_ns()) * 1e-9);  // <= 0
     const BodyTruth& f0 = frames_.front();
-    out.T_world_head = pose_between(tpose_.T_world_head, f0.T_world_head, w);
-    out.T_world_left = pose_between(tpose_.T_world_left, f0.T_world_left, w);
-    out.T_world_right = pose_between(tpose_.T_world_right, f0.T_world_right, w);
+    const BodyTruth& f1 = frames_[std::min<std::size_t>(1, frames_.size() - 1)];
+    const auto dt = static_cast<float>(frame_time_s_);
+    auto device = [&](Pose BodyTruth::*m) {
+      const glm::vec3 v0 = ((f1.*m).position_m - (f0.*m).position_m) / dt;
+      const glm::vec3 on_clip = (f0.*m).position_m + v0 * before_s;
+      return Pose{(tpose_.*m).position_m + (on_clip - (tpose_.*m).position_m) * w,
+                  glm::slerp((tpose_.*m).orientation, (f0.*m).orientation, w)};
+    };
+    out.T_world_head = device(&BodyTruth::T_world_head);
+    out.T_world_left = device(&BodyTruth::T_world_left);
+    out.T_world_right = device(&BodyTruth::T_world_right);
     out.source_frame = -1;
     out.posture = Posture::stand;
     return true;
