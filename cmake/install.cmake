@@ -18,7 +18,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/shm_api/include/proprio DESTINATION ${CM
   FILES_MATCHING PATTERN "*.h")
 install(EXPORT proprio_shmTargets NAMESPACE proprio:: FILE proprio_shmTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proprio_shm)
-file(CONFIGURE OUTPUT ${PROPRIO_GEN_DIR}/proprio_shmConfig.cmake CONTENT
+file(CONFIGURE OUTPUT ${PROPRIO_GEN_DIR}/proprio_shmConfig.cmake @ONLY CONTENT
 "# proprio_shm: reader of the proprio skeleton ring. find_package(proprio_shm) -> proprio::shm
 include(\"\${CMAKE_CURRENT_LIST_DIR}/proprio_shmTargets.cmake\")
 ")
@@ -85,7 +85,10 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, udev")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
+# The configuration is the administrator's once installed: dpkg keeps local edits on upgrade.
+file(WRITE ${PROPRIO_GEN_DIR}/conffiles "${CMAKE_INSTALL_FULL_SYSCONFDIR}/proprio/propriod.toml\n")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+  ${PROPRIO_GEN_DIR}/conffiles
   ${PROJECT_SOURCE_DIR}/systemd/packaging/postinst
   ${PROJECT_SOURCE_DIR}/systemd/packaging/prerm
   ${PROJECT_SOURCE_DIR}/systemd/packaging/postrm)
