@@ -214,3 +214,35 @@ TEST(ImuSynth, InvalidJobIsRefusedNotCrashed) {
   job.t_ns = -5;
   EXPECT_FALSE(job.Run());
 }
+
+// A magnet near the left hand bends the magnetometer reading; far away it does not.
+TEST(ImuSynth, LocalMagnetDisturbsTheMagnetometerNearIt) {
+  std::string error;
+  auto still = make_scenario("tpose", 1.75f, error);
+  BodyTruth t;
+  ASSERT_TRUE(still->sample(1'000'000'000, t));
+  const ImuModel m = ideal(psmove_zcm1_model());
+  auto mag_with = [&](const EarthField& f) {
+    SynthSample s;
+    ImuSynthJob job;
+    job.motion = still.get();
+    job.part = BodyPart::left_hand;
+    job.model = &m;
+    job.field = f;
+    job.t_ns = 1'000'000'000;
+    job.out = &s;
+    EXPECT_TRUE(job.Run());
+    return s.truth.mag_uT;
+  };
+  EarthField clean;
+  EarthField near = clean;
+  const glm::vec3 chip = (t.T_world_left * m.T_device_imu).position_m;
+  near.magnet_position_m = chip + glm::vec3{0.0f, -0.3f, 0.0f};  // 30 cm below the hand
+  near.magnet_moment_uT_m3 = {0.0f, 0.1f, 0.0f};
+  EarthField far = near;
+  far.magnet_position_m = chip + glm::vec3{0.0f, -30.0f, 0.0f};
+  const glm::vec3 world_delta = m.T_device_imu.orientation * (mag_with(near) - mag_with(clean));
+  // On the dipole axis: B = 2 m / d^3 = 0.2 / 0.027 = 7.4 uT along +Y.
+  EXPECT_NEAR(world_delta.y, 0.2f / 0.027f, 0.05f);
+  EXPECT_NEAR(glm::length(mag_with(far) - mag_with(clean)), 0.0f, 1e-3f);
+}

@@ -103,7 +103,7 @@ bool ImuSynthJob::Run() const noexcept {
   s.truth.gyr_radps = omega;
   s.truth.acc_mps2 = q_imu_world * (acc_world + kGravity_mps2 * kUp);
   s.truth.has_mag = model->has_mag;
-  if (model->has_mag) s.truth.mag_uT = q_imu_world * field.world_uT();
+  if (model->has_mag) s.truth.mag_uT = q_imu_world * field.world_uT(sb.position_m);
 
   auto corrupt = [&](const AxisSensor& sensor, glm::vec3 v) {
     v += sensor.bias;

@@ -37,8 +37,19 @@ AxisSensor gyro(float range_dps, float sigma_radps, glm::vec3 bias) {
 
 }  // namespace
 
-glm::vec3 EarthField::world_uT() const noexcept {
-  return strength_uT * glm::vec3{0.0f, -std::sin(dip_rad), -std::cos(dip_rad)} + disturbance_uT;
+glm::vec3 EarthField::world_uT(const glm::vec3& p_world_m) const noexcept {
+  glm::vec3 b = strength_uT * glm::vec3{0.0f, -std::sin(dip_rad), -std::cos(dip_rad)} + disturbance_uT;
+  if (glm::length(magnet_moment_uT_m3) > 0.0f) {
+    glm::vec3 r = p_world_m - magnet_position_m;
+    float d = glm::length(r);
+    if (d < 0.05f) {
+      r = d > 1e-6f ? r * (0.05f / d) : glm::vec3{0.0f, 0.05f, 0.0f};
+      d = 0.05f;
+    }
+    const glm::vec3 u = r / d;
+    b += (3.0f * glm::dot(magnet_moment_uT_m3, u) * u - magnet_moment_uT_m3) / (d * d * d);
+  }
+  return b;
 }
 
 ImuModel index_hmd_model() noexcept {

@@ -26,8 +26,15 @@ struct AxisSensor {
 struct EarthField {
   float strength_uT = 48.0f;
   float dip_rad = 1.04719755f;  // 60 degrees (mid-latitude northern hemisphere)
-  glm::vec3 disturbance_uT{0.0f};  // e.g. a nearby speaker magnet, added in the world frame
-  [[nodiscard]] glm::vec3 world_uT() const noexcept;
+  glm::vec3 disturbance_uT{0.0f};  // uniform offset everywhere (e.g. steel in the building)
+  // Optional local magnet (a speaker, a desk leg): a dipole at `magnet_position_m` with
+  // moment `magnet_moment_uT_m3` (mu0/4pi * m, so 0.1 ~ a 1 A m^2 speaker magnet, 3.7 uT at
+  // 0.3 m); B = (3 (m.r) r / |r|^2 - m) / |r|^3. Zero moment: no magnet.
+  glm::vec3 magnet_position_m{0.0f};
+  glm::vec3 magnet_moment_uT_m3{0.0f};
+  // Earth's field plus the disturbances at world point p. Within 5 cm of the magnet the
+  // field is held at its 5 cm value (a dipole is singular at its centre).
+  [[nodiscard]] glm::vec3 world_uT(const glm::vec3& p_world_m = glm::vec3{0.0f}) const noexcept;
 };
 
 struct ImuModel {
