@@ -63,7 +63,7 @@ void ImuFilter::start(const drivers::ImuSample& s) noexcept {
   north_S_lp_.reset(glm::conjugate(q_acc_) * glm::vec3(0.0f, 1.0f, 0.0f));
   east_gyr_lp_.reset(glm::vec3(0.0f));
   north_gyr_lp_.reset(glm::vec3(0.0f));
-  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, 0.0f);
+  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, quat_6d(), 0.0f);
 }
 
 bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
@@ -77,17 +77,21 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
   float dt_s = static_cast<float>(dt_ns) * 1e-9f;
   const bool gap = dt_s > p_.max_gap_s;
   if (gap) dt_s = p_.max_gap_s;  // hold the rate over at most max_gap, then restart filters
-  if (dt_ns != cached_dt_ns_) {
+  if (dt_ns != cached_dt_ns_) {  // divisions only when the interval changes
     cached_dt_ns_ = dt_ns;
     gain_acc_ = lp_gain(dt_s, 0.5f * p_.tau_acc_s);
     gain_rest_ = lp_gain(dt_s, 0.5f * p_.rest_tau_s);
+    gain_mag_ref_ = lp_gain(dt_s, p_.mag_ref_tau_s);
+    inv_dt_ = 1.0f / dt_s;
+    r_motion_ = p_.bias_motion_psd * inv_dt_;
+    r_mag_ = p_.mag_heading_psd * inv_dt_;
   }
   t_since_start_s_ += dt_s;
 
   // 1. Strapdown: q_gyr <- q_gyr * exp(omega dt / 2), right-multiplied (body rate).
   const glm::vec3 rate = s.gyr_radps - bias_radps_ - scale_err_ * s.gyr_radps;
   last_rate_radps_ = rate;
-  q_gyr_ = normalized_or_identity(q_gyr_ * quat_from_rotvec(rate * dt_s));
+  q_gyr_ = renormalized(q_gyr_ * quat_from_rotvec(rate * dt_s));
 
   // 2. Tilt: accelerometer in I, low-passed there, then rotated by the current correction.
   const glm::vec3 acc_I = q_gyr_ * s.acc_mps2;
@@ -95,11 +99,16 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
     acc_lp_I_.reset(acc_I);
     acc_samples_ = 1.0f;
     rest_time_s_ = 0.0f;
+    settled_ = false;
   }
-  acc_samples_ += 1.0f;
   // Start-up: a running mean until the low-pass has seen tau_acc of data.
-  const float g = std::max(gain_acc_, 1.0f / acc_samples_);
-  const bool settled = g == gain_acc_;
+  float g = gain_acc_;
+  if (!settled_) {
+    acc_samples_ += 1.0f;
+    g = std::max(gain_acc_, 1.0f / acc_samples_);
+    settled_ = g == gain_acc_;
+  }
+  const bool settled = settled_;
   const glm::vec3 acc_E = q_acc_ * acc_lp_I_.step(acc_I, g);
   const float n2 = glm::dot(acc_E, acc_E);
   glm::vec3 corr_E{0.0f};  // rotation vector applied to the tilt this step (earth frame)
@@ -110,7 +119,7 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
     if (qw > 1e-6f) {
       const float h = 0.5f / qw;
       const glm::quat qc(qw, a.y * h, -a.x * h, 0.0f);
-      q_acc_ = normalized_or_identity(qc * q_acc_);
+      q_acc_ = renormalized(qc * q_acc_);
       corr_E = glm::vec3(2.0f * qc.x, 2.0f * qc.y, 0.0f);
     } else {
       q_acc_ = normalized_or_identity(glm::quat(0.0f, 1.0f, 0.0f, 0.0f) * q_acc_);
@@ -122,9 +131,12 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
 
   // 4. Bias during motion: the tilt correction undoes drift R*(bias error) in the horizontal
   //    plane, so its rate, taken back to the sensor frame, measures the bias error there.
-  const glm::quat q6_inv = glm::conjugate(quat_6d());
-  const glm::vec3 east_S = q6_inv * glm::vec3(1.0f, 0.0f, 0.0f);
-  const glm::vec3 north_S = q6_inv * glm::vec3(0.0f, 1.0f, 0.0f);
+  const glm::quat q6 = quat_6d();
+  // Rows 0 and 1 of R(q6): ENU east and north in sensor coordinates.
+  const glm::vec3 east_S(1.0f - 2.0f * (q6.y * q6.y + q6.z * q6.z), 2.0f * (q6.x * q6.y - q6.w * q6.z),
+                         2.0f * (q6.x * q6.z + q6.w * q6.y));
+  const glm::vec3 north_S(2.0f * (q6.x * q6.y + q6.w * q6.z), 1.0f - 2.0f * (q6.x * q6.x + q6.z * q6.z),
+                          2.0f * (q6.y * q6.z - q6.w * q6.x));
   east_S_lp_.step(east_S, g);
   north_S_lp_.step(north_S, g);
   east_gyr_lp_.step(east_S * s.gyr_radps, g);
@@ -132,7 +144,7 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
   if (!flags_.at_rest && settled) update_bias_motion(corr_E, dt_s);
 
   // 5. Heading.
-  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, dt_s);
+  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, q6, dt_s);
   return true;
 }
 
@@ -166,8 +178,8 @@ void ImuFilter::update_rest(const drivers::ImuSample& s, float dt_s) noexcept {
 void ImuFilter::update_bias_motion(const glm::vec3& corr_E, float dt_s) noexcept {
   // Measurement y = corr/dt = -(h_b . bias_err + h_s . scale_err) per horizontal earth axis,
   // noise psd/dt; sequential scalar updates with a diagonal covariance.
-  const float r = p_.bias_motion_psd / dt_s;
-  const float inv_dt = 1.0f / dt_s;
+  const float r = r_motion_;
+  const float inv_dt = inv_dt_;
   const float var_s0 = p_.scale_sigma_init * p_.scale_sigma_init;
   scale_var_ = glm::min(scale_var_ + dt_s * var_s0 / p_.bias_forget_s, glm::vec3(var_s0));
   for (int row = 0; row < 2; ++row) {
@@ -187,8 +199,8 @@ void ImuFilter::update_bias_motion(const glm::vec3& corr_E, float dt_s) noexcept
   bias_radps_ = glm::clamp(bias_radps_, glm::vec3(-clip), glm::vec3(clip));
 }
 
-void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
-  const glm::vec3 m = quat_6d() * mag_uT;  // field in the heading-free earth frame
+void ImuFilter::update_mag(const glm::vec3& mag_uT, const glm::quat& q6, float dt_s) noexcept {
+  const glm::vec3 m = q6 * mag_uT;  // field in the heading-free earth frame
   const float h2 = m.x * m.x + m.y * m.y;
   const float norm = std::sqrt(h2 + m.z * m.z);
   if (!(norm > 1e-3f) || !std::isfinite(norm)) return;
@@ -202,7 +214,7 @@ void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
   }
   const bool matches_ref = std::fabs(norm - mag_ref_norm_) < p_.mag_norm_th * mag_ref_norm_ &&
                            std::fabs(dip - mag_ref_dip_) < p_.mag_dip_th_rad;
-  const float g_ref = lp_gain(dt_s, p_.mag_ref_tau_s);
+  const float g_ref = gain_mag_ref_;
   if (matches_ref) {
     mag_ref_norm_ += g_ref * (norm - mag_ref_norm_);
     mag_ref_dip_ += g_ref * (dip - mag_ref_dip_);
@@ -251,11 +263,10 @@ void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
     head_var_ = p_.mag_heading_psd / std::max(dt_s, 1e-3f);
     return;
   }
-  const float rate = glm::length(last_rate_radps_);
-  const float w = p_.head_drift_per_radps * rate;
-  head_var_ += (p_.head_drift_psd + w * w) * dt_s;
-  const float wm = p_.mag_noise_per_radps * rate;
-  float r = p_.mag_heading_psd * (1.0f + wm * wm) / dt_s;
+  const float rate2 = glm::dot(last_rate_radps_, last_rate_radps_);
+  const float w2 = p_.head_drift_per_radps * p_.head_drift_per_radps * rate2;
+  head_var_ += (p_.head_drift_psd + w2) * dt_s;
+  float r = r_mag_ * (1.0f + p_.mag_noise_per_radps * p_.mag_noise_per_radps * rate2);
   const float cd = head_c_ * head_c_ - head_s_ * head_s_;
   const float sd = 2.0f * head_c_ * head_s_;
   const float innovation = fast_atan2(cd * m.x - sd * m.y, sd * m.x + cd * m.y);
@@ -276,9 +287,11 @@ void ImuFilter::update_mag(const glm::vec3& mag_uT, float dt_s) noexcept {
   const float half = 0.5f * k * innovation;
   const float c = head_c_ - head_s_ * half;
   const float s = head_s_ + head_c_ * half;
-  const float inv = 1.0f / std::sqrt(c * c + s * s);
-  head_c_ = c * inv;
-  head_s_ = s * inv;
+  const float n2 = c * c + s * s;
+  // Near unit after a small step: one Newton step; large start-up steps: exact.
+  const float k_norm = std::fabs(n2 - 1.0f) < 1e-3f ? 1.5f - 0.5f * n2 : 1.0f / std::sqrt(n2);
+  head_c_ = c * k_norm;
+  head_s_ = s * k_norm;
 }
 
 }  // namespace proprio::fusion

@@ -60,6 +60,16 @@ inline constexpr float kDegToRad = kPi / 180.0f;
   return {q.w * inv, q.x * inv, q.y * inv, q.z * inv};
 }
 
+// Renormalises a quaternion that is usually within ~1e-3 of unit length (after one
+// multiplication by a unit quaternion in float): one Newton step for 1/sqrt(n2), no sqrt or
+// division, residual error the square of the input's. Farther off: the exact path.
+[[nodiscard]] inline glm::quat renormalized(const glm::quat& q) noexcept {
+  const float n2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+  if (std::fabs(n2 - 1.0f) > 1e-3f) return normalized_or_identity(q);
+  const float k = 1.5f - 0.5f * n2;
+  return {q.w * k, q.x * k, q.y * k, q.z * k};
+}
+
 // Rotation about earth z (up in ENU) by the heading given as a unit complex (cos, sin).
 [[nodiscard]] inline glm::quat quat_about_z(float cos_half, float sin_half) noexcept {
   return {cos_half, 0.0f, 0.0f, sin_half};

@@ -99,7 +99,7 @@ class ImuFilter {
   void start(const drivers::ImuSample& s) noexcept;
   void update_rest(const drivers::ImuSample& s, float dt_s) noexcept;
   void update_bias_motion(const glm::vec3& corr_E, float dt_s) noexcept;
-  void update_mag(const glm::vec3& mag_uT, float dt_s) noexcept;
+  void update_mag(const glm::vec3& mag_uT, const glm::quat& q6, float dt_s) noexcept;
 
   ImuFilterParams p_;
   bool use_mag_ = true;
@@ -108,6 +108,11 @@ class ImuFilter {
   std::int64_t cached_dt_ns_ = -1;
   float gain_acc_ = 0.0f;   // per-stage low-pass gains for cached_dt_ns_
   float gain_rest_ = 0.0f;
+  float gain_mag_ref_ = 0.0f;
+  float inv_dt_ = 0.0f;
+  float r_motion_ = 0.0f;   // bias_motion_psd / dt
+  float r_mag_ = 0.0f;      // mag_heading_psd / dt
+  bool settled_ = false;    // tilt low-pass past its running-mean start-up
   float t_since_start_s_ = 0.0f;
   float acc_samples_ = 0.0f;  // running-mean start-up of the tilt low-pass
 
