@@ -194,3 +194,36 @@ TEST(FakeRig, TrackingChannelIsTheTruthPlusSmallNoise) {
   EXPECT_GT(sum_mm / n, 0.2);  // noisy...
   EXPECT_LT(worst_mm, 5.0);    // ...but small (0.5 mm sigma per axis)
 }
+
+#include "proprio/drivers/protocol.hpp"
+
+// Every fake device answers the real start-up sequence of its device table entry (the
+// steps the session plays on hardware): each SET succeeds, each GET gets a reply with its id.
+TEST(FakeRig, AnswersTheRealStartupSequences) {
+  std::string error;
+  FakeRig rig(make_scenario("idle", 1.75f, error), {});
+  for (DeviceRole role : {DeviceRole::head, DeviceRole::left_hand, DeviceRole::right_hand}) {
+    auto t = rig.open(role);
+    const DeviceProtocol* p = find_protocol(t->identity().name);
+    if (p == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no start-up table for " << t->identity().name << " yet";
+    ASSERT_FALSE(p->startup.empty());
+    for (const ControlStep& step : p->startup) {
+      std::vector<std::uint8_t> buf(step.bytes.begin(), step.bytes.end());
+      IoResult r{};
+      switch (step.kind) {
+        case ControlKind::send_feature: r = t->send_feature(buf); break;
+        case ControlKind::write_output: r = t->write_output(buf); break;
+        case ControlKind::get_feature: r = t->get_feature(buf); break;
+        case ControlKind::wait_ms: continue;
+      }
+      ASSERT_EQ(r.status, IoStatus::ok) << t->identity().name << ": " << step.why << ": " << t->last_error();
+      if (step.kind == ControlKind::get_feature) {
+        EXPECT_EQ(buf[0], step.bytes[0]) << step.why;
+      }
+    }
+    if (t->identity().vid == 0x28de) {  // Valve: the enable command was recorded
+      ASSERT_FALSE(t->sent_features().empty());
+      EXPECT_EQ(t->sent_features().front()[0], 0x04);
+    }
+  }
+}
