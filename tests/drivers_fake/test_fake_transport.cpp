@@ -191,6 +191,12 @@ TEST(FakeRig, TrackingChannelIsTheTruthPlusSmallNoise) {
     ++n;
   }
   EXPECT_EQ(poses[1].t_ns, poses[0].t_ns);
+  // Reproducible per tick, whatever was asked before.
+  std::array<TrackedPose, 3> again;
+  ASSERT_TRUE(rig.tracking(899, again));
+  EXPECT_EQ(again[0].T_world_device.position_m, poses[0].T_world_device.position_m);
+  ASSERT_TRUE(rig.tracking(3, again));
+  EXPECT_NE(again[0].T_world_device.position_m, poses[0].T_world_device.position_m);
   EXPECT_GT(sum_mm / n, 0.2);  // noisy...
   EXPECT_LT(worst_mm, 5.0);    // ...but small (0.5 mm sigma per axis)
 }

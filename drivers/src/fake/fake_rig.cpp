@@ -39,7 +39,7 @@ FakeDeviceSpec index_device(DeviceRole role, const ImuModel& model, std::string_
 }  // namespace
 
 FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& options)
-    : motion_(std::move(motion)), options_(options), tracking_rng_(options.seed * kSeedMix + 3) {
+    : motion_(std::move(motion)), options_(options) {
   devices_[0] = index_device(DeviceRole::head, index_hmd_model(), "index-hmd", "Valve Index HMD (fake)", "hmd",
                              "FAKE-HMD-" + std::to_string(options.seed));
   devices_[2] = index_device(DeviceRole::right_hand, index_controller_model(), "index-controller",
@@ -101,12 +101,13 @@ std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
   return t;
 }
 
-bool FakeRig::tracking(std::uint64_t n, std::array<TrackedPose, 3>& out) {
+bool FakeRig::tracking(std::uint64_t n, std::array<TrackedPose, 3>& out) const {
+  std::mt19937_64 rng((options_.seed * kSeedMix + 3) ^ (n * 0xD1B54A32D192ED03ull));
   TrackingJob job;
   job.motion = motion_.get();
   job.t_ns = static_cast<std::int64_t>(n) * kTrackingPeriodNs;
   job.noise = options_.tracking;
-  job.rng = options_.noise ? &tracking_rng_ : nullptr;
+  job.rng = options_.noise ? &rng : nullptr;
   job.out = &out;
   return job.Run();
 }

@@ -49,13 +49,13 @@ class FakeRig {
   [[nodiscard]] std::unique_ptr<FakeHidTransport> open(DeviceRole role) const;
 
   // Tracking poses of the three devices at the n-th 90 Hz tick; false past the motion's end.
-  bool tracking(std::uint64_t n, std::array<TrackedPose, 3>& out);
+  // The noise is a function of (seed, n) only, so any call order gives the same poses.
+  bool tracking(std::uint64_t n, std::array<TrackedPose, 3>& out) const;
 
  private:
   std::unique_ptr<MotionSource> motion_;
   FakeRigOptions options_;
   std::array<FakeDeviceSpec, 3> devices_;
-  std::mt19937_64 tracking_rng_;
 };
 
 }  // namespace proprio::drivers::fake
