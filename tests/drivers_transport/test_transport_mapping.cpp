@@ -67,3 +67,28 @@ TEST(TransportMapping, UnnumberedReportsDropThePlaceholderId) {
   EXPECT_EQ(payload[0], 0x01);
   EXPECT_TRUE(pd::set_report_payload({}).empty());
 }
+
+TEST(TransportOpen, MissingHidrawNodeGivesOneLineError) {
+  pd::DeviceIdentity id;
+  id.path = "/dev/hidraw-proprio-test-missing";
+  std::string error;
+  EXPECT_EQ(pd::HidapiTransport::open(id, error), nullptr);
+  EXPECT_EQ(error.rfind("cannot open /dev/hidraw-proprio-test-missing: ", 0), 0u) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}
+
+TEST(TransportOpen, LibusbRefusesBadTargetsWithOneLineErrors) {
+  pd::DeviceIdentity id;
+  id.path = "/dev/hidraw-proprio-test";
+  std::string error;
+  EXPECT_EQ(pd::LibusbTransport::open(id, 1, 1, error), nullptr) << "no interface number";
+  EXPECT_EQ(error, "/dev/hidraw-proprio-test: libusb needs a USB interface number");
+  id.interface_number = 0;
+  EXPECT_EQ(pd::LibusbTransport::open(id, 250, 250, error), nullptr);  // bus 250 does not exist
+  EXPECT_FALSE(error.empty());
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  pd::UsbDeviceInfo info;
+  EXPECT_FALSE(pd::read_usb_info(250, 250, info, error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}

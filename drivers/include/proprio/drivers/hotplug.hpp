@@ -102,4 +102,11 @@ class HotplugManager {
   std::vector<HidrawInfo> nodes_;  // every present hidraw node seen by handle(), any function
 };
 
+// The real transport factory: HidapiTransport::open on identity.path.
+HotplugManager::TransportFactory hidapi_transport_factory();
+
+// Feeds every hidraw node present now into the manager as add events (start-up, before
+// the udev monitor takes over). False with a one-line reason when udev is unusable.
+bool add_present_devices(HotplugManager& manager, std::int64_t now_ns, std::string& error);
+
 }  // namespace proprio::drivers
