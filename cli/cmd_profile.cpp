@@ -9,6 +9,7 @@ namespace {
 int profile_main(int argc, char** argv) {
   CLI::App app{"Show, list or switch the calibration profile (body measurements)"};
   app.require_subcommand(0, 1);
+  app.fallthrough();  // `proprio profile set NAME --socket P`: options after the subcommand too
   std::string socket;
   bool json = false;
   std::string name;
