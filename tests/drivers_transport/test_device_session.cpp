@@ -328,3 +328,72 @@ TEST(DeviceSession, ChunkedReadWithoutEndIsCutOff) {
   EXPECT_NE(s.reason().find("did not end after 1024 replies"), std::string::npos) << s.reason();
   EXPECT_EQ(script->count('G'), 1024u + 2u);
 }
+
+// The real Joy-Con (L) start-up (Nintendo's protocol table and parser): the device answers
+// each subcommand with an input report 0x21, the SPI read of 0x6020 carrying its factory
+// IMU calibration. The session must hear those replies during its waits and hand them to
+// the parser, so the stream decodes exactly as with that calibration given directly.
+TEST(DeviceSession, RealJoyConSubcommandRepliesReachTheParser) {
+  const std::string dir = std::string(PROPRIO_SHARED_DIR) + "/data/hid/nintendo-joycon";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "SKIPPED LOUDLY: " << dir << " is missing; no real Joy-Con capture";
+  if (pd::find_protocol("joycon-left") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no joycon-left protocol";
+  pd::HexFile replies, imu;
+  std::string error;
+  ASSERT_TRUE(pd::read_hex_file(dir + "/left-uart-input-0x21-subcommand-replies.hex", replies, error)) << error;
+  ASSERT_TRUE(pd::read_hex_file(dir + "/left-uart-input-0x30-imu.hex", imu, error)) << error;
+  ASSERT_GE(imu.reports.size(), 20u);
+
+  auto script = std::make_shared<pt::TransportScript>();
+  script->inputs.push_back(imu.reports[0].bytes);  // a stream report before the replies: dropped
+  for (const auto& r : replies.reports) script->inputs.push_back(r.bytes);
+  pd::DeviceIdentity id;
+  id.name = "joycon-left";
+  id.product = "Nintendo Joy-Con (L)";
+  id.path = "/dev/hidraw9";
+  pd::SessionDeps deps;
+  deps.sleep_ms = [](std::uint32_t) {};
+  auto clock = std::make_shared<std::int64_t>(0);
+  deps.now_ns = [clock] { return *clock += kMs; };  // 1 ms per look at the clock
+  pd::DeviceSession s(std::make_unique<pt::ScriptedTransport>(script, id), deps);
+  ASSERT_TRUE(s.start(0)) << s.reason();
+  EXPECT_EQ(script->count('W'), 4u) << "four subcommands";
+  EXPECT_TRUE(script->inputs.empty()) << "every reply was read during start-up";
+
+  // Reference: the parser built from the SPI reply alone (the 0x21 reply reading 0x6020).
+  pd::ParserConfig ref_config;
+  for (const auto& r : replies.reports) {
+    if (r.bytes.size() > 18 && r.bytes[14] == 0x10 && r.bytes[15] == 0x20 && r.bytes[16] == 0x60) {
+      ref_config.feature_reports.push_back(r.bytes);
+    }
+  }
+  ASSERT_EQ(ref_config.feature_reports.size(), 1u);
+  auto reference = pd::make_parser("joycon-left", ref_config, error);
+  auto nominal = pd::make_parser("joycon-left", {}, error);
+  ASSERT_TRUE(reference && nominal) << error;
+
+  struct Collect final : pd::SampleSink {
+    std::vector<pd::ImuSample> samples;
+    void on_report(const pd::DeviceIdentity&, const pd::ParsedReport& r, std::int64_t) noexcept override {
+      samples.insert(samples.end(), r.samples.begin(), r.samples.begin() + static_cast<std::ptrdiff_t>(r.count));
+    }
+  } sink;
+  std::vector<pd::ImuSample> expected, uncalibrated;
+  for (std::size_t i = 1; i < 21; ++i) {
+    script->inputs.push_back(imu.reports[i].bytes);
+    s.pump(static_cast<std::int64_t>(i) * 15 * kMs, 0, sink);
+    pd::ParsedReport a, b;
+    ASSERT_EQ(reference->parse(imu.reports[i].bytes, a), pd::ParseError::none);
+    ASSERT_EQ(nominal->parse(imu.reports[i].bytes, b), pd::ParseError::none);
+    expected.insert(expected.end(), a.samples.begin(), a.samples.begin() + static_cast<std::ptrdiff_t>(a.count));
+    uncalibrated.insert(uncalibrated.end(), b.samples.begin(), b.samples.begin() + static_cast<std::ptrdiff_t>(b.count));
+  }
+  ASSERT_EQ(sink.samples.size(), expected.size());
+  ASSERT_FALSE(expected.empty());
+  bool differs_from_nominal = false;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(sink.samples[i].acc_mps2.x, expected[i].acc_mps2.x, 1e-6f) << i;
+    EXPECT_NEAR(sink.samples[i].gyr_radps.y, expected[i].gyr_radps.y, 1e-6f) << i;
+    differs_from_nominal |= std::abs(expected[i].acc_mps2.x - uncalibrated[i].acc_mps2.x) > 1e-3f;
+  }
+  EXPECT_TRUE(differs_from_nominal) << "the factory calibration must change the numbers (origin -186 on x)";
+}

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <vector>
 
+#include "proprio/core/clock.hpp"
 #include "repeated_reads.hpp"
 
 namespace proprio::drivers {
@@ -54,6 +55,7 @@ DeviceSession::DeviceSession(std::unique_ptr<HidTransport> transport, std::uniqu
     : transport_(std::move(transport)), control_(std::move(control)), deps_(std::move(deps)), options_(options) {
   if (!deps_.make_parser) deps_.make_parser = &drivers::make_parser;
   if (!deps_.sleep_ms) deps_.sleep_ms = &real_sleep_ms;
+  if (!deps_.now_ns) deps_.now_ns = &monotonic_now_ns;
   options_.step_attempts = std::max(options_.step_attempts, 1);
 }
 
@@ -136,6 +138,19 @@ bool DeviceSession::run_step(const ControlStep& step, std::size_t index, std::si
   return false;
 }
 
+// Reads input reports for up to `ms`, keeping those with `reply_id`. A read that times out
+// has waited out the rest of the window, so it ends the collection.
+void DeviceSession::collect_replies(std::uint32_t ms, std::uint8_t reply_id, ParserConfig& config) {
+  const std::int64_t end_ns = deps_.now_ns() + static_cast<std::int64_t>(ms) * 1'000'000;
+  for (std::int64_t left_ns = end_ns - deps_.now_ns(); left_ns > 0; left_ns = end_ns - deps_.now_ns()) {
+    const int timeout_ms = static_cast<int>(std::max<std::int64_t>(1, left_ns / 1'000'000));
+    const IoResult r = requests().read_input(buffer_, timeout_ms);
+    if (r.status != IoStatus::ok) break;
+    const std::size_t len = std::min(r.bytes, buffer_.size());
+    if (len > 0 && buffer_[0] == reply_id) config.feature_reports.emplace_back(buffer_.begin(), buffer_.begin() + len);
+  }
+}
+
 bool DeviceSession::start(std::int64_t now_ns) {
   if (state_ == SessionState::disconnected) return false;  // needs a new transport
   parser_.reset();
@@ -150,12 +165,19 @@ bool DeviceSession::start(std::int64_t now_ns) {
   }
   ParserConfig config;
   const std::size_t n = protocol_->startup.size();
+  const detail::InputReplies* replies = detail::find_input_replies(protocol_->name);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!run_step(protocol_->startup[i], i, n, "start-up", &config)) {
+    const ControlStep& step = protocol_->startup[i];
+    if (replies != nullptr && step.kind == ControlKind::wait_ms) {
+      collect_replies(step.wait_ms, replies->reply_id, config);  // the wait, spent listening
+      continue;
+    }
+    if (!run_step(step, i, n, "start-up", &config)) {
       ++stats_.start_failures;
       return false;
     }
   }
+  if (replies != nullptr) collect_replies(replies->settle_ms, replies->reply_id, config);
   std::string error;
   parser_ = deps_.make_parser(id.name, config, error);
   if (!parser_) {

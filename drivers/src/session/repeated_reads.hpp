@@ -19,4 +19,17 @@ struct RepeatedRead {
 
 const RepeatedRead* find_repeated_read(std::string_view protocol, std::uint8_t report_id) noexcept;
 
+// Devices that answer start-up requests with *input* reports: the Joy-Con replies to every
+// output-0x01 subcommand with an input report 0x21 (bluetooth_hid_notes.md), including the
+// SPI read of its factory IMU calibration. During start-up waits, and for `settle_ms` after
+// the last step, the session reads input reports and keeps those with `reply_id` for the
+// parser config; everything else read then (early 0x30 stream reports) is dropped.
+struct InputReplies {
+  std::string_view protocol;
+  std::uint8_t reply_id = 0;
+  std::uint32_t settle_ms = 0;
+};
+
+const InputReplies* find_input_replies(std::string_view protocol) noexcept;
+
 }  // namespace proprio::drivers::detail

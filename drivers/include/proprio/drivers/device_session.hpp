@@ -45,6 +45,7 @@ struct SessionDeps {
   const DeviceProtocol* protocol = nullptr;       // nullptr: find_protocol(identity().name)
   ParserMaker make_parser;                        // empty: drivers::make_parser
   std::function<void(std::uint32_t ms)> sleep_ms;  // empty: nanosleep
+  std::function<std::int64_t()> now_ns;            // empty: monotonic_now_ns (bounds reply waits)
 };
 
 struct SessionStats {
@@ -101,6 +102,7 @@ class DeviceSession {
   bool run_step(const ControlStep& step, std::size_t index, std::size_t count, std::string_view phase,
                 ParserConfig* config);
   bool send_keepalive(std::int64_t now_ns) noexcept;
+  void collect_replies(std::uint32_t ms, std::uint8_t reply_id, ParserConfig& config);
   void fail(SessionState state, std::string reason) noexcept;
   void sleep(std::uint32_t ms);
 
