@@ -1,0 +1,85 @@
+// One device's samples -> world pose: clock mapping, gravity-up orientation in the world
+// frame (+Y up), heading aligned to a tracking system, disconnect flags.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "proprio/daemon/device_pipeline.hpp"
+#include "proprio/shm.h"
+
+namespace {
+
+using proprio::daemon::DeviceClock;
+using proprio::daemon::DevicePipeline;
+using proprio::daemon::DevicePipelineConfig;
+
+TEST(DeviceClock, TakesTheLatencyFloorAndIgnoresLateArrivals) {
+  DeviceClock c;
+  EXPECT_EQ(c.to_host(1'000, 10'000), 10'000);          // offset 9000
+  EXPECT_EQ(c.to_host(2'000, 14'000), 11'000);          // arrived late: offset stays ~9000
+  EXPECT_EQ(c.to_host(3'000, 11'500), 11'500);          // less latency: offset 8500
+  c.reset();
+  EXPECT_EQ(c.to_host(5, 100), 100);
+}
+
+// A device lying still with its IMU axes equal to the device axes, sensor z up: the world
+// orientation must put the device's +Z... precisely: sensor z (up) maps to world +Y.
+TEST(DevicePipeline, GravityMakesWorldUpAndTrackingSetsTheHeading) {
+  DevicePipelineConfig cfg;
+  cfg.use_magnetometer = false;
+  DevicePipeline p(cfg);
+  proprio::drivers::ImuSample s;
+  s.acc_mps2 = {0.0f, 0.0f, 9.81f};
+  for (int i = 0; i < 2000; ++i) {
+    s.t_ns = i * 1'000'000;
+    p.push_sample(s, s.t_ns);
+  }
+  const glm::quat q = p.state().T_world_device.orientation;
+  const glm::vec3 up_in_world = q * glm::vec3(0.0f, 0.0f, 1.0f);
+  EXPECT_NEAR(up_in_world.y, 1.0f, 1e-3f);
+  EXPECT_TRUE(p.state().status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED);
+  EXPECT_EQ(p.state().samples, 2000u);
+
+  // The tracking system says the device's forward (-Z) faces world +X (yaw -90 deg about +Y)
+  // while keeping sensor z up: the IMU heading must snap to it on the first pose.
+  const glm::quat q_up = glm::angleAxis(-1.5707963f, glm::vec3(1.0f, 0.0f, 0.0f));  // sensor z -> world y
+  const glm::quat q_track = glm::angleAxis(-1.5707963f, glm::vec3(0.0f, 1.0f, 0.0f)) * q_up;
+  proprio::Pose tracked{{0.1f, 1.6f, -0.2f}, q_track};
+  p.feed_tracking(tracked, 2'000'000'000, 12);
+  const glm::vec3 fwd = p.state().T_world_device.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  const glm::vec3 fwd_track = q_track * glm::vec3(0.0f, 0.0f, -1.0f);
+  EXPECT_NEAR(glm::dot(glm::normalize(glm::vec3(fwd.x, 0, fwd.z)), glm::normalize(glm::vec3(fwd_track.x, 0, fwd_track.z))),
+              1.0f, 1e-3f);
+  EXPECT_FLOAT_EQ(p.state().T_world_device.position_m.y, 1.6f);
+  EXPECT_EQ(p.state().source_frame, 12);
+  EXPECT_TRUE(p.state().status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+  // Later IMU samples keep the aligned heading.
+  s.t_ns = 2'001'000'000;
+  p.push_sample(s, s.t_ns);
+  const glm::vec3 fwd2 = p.state().T_world_device.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  EXPECT_NEAR(glm::dot(fwd2, fwd), 1.0f, 1e-3f);
+
+  p.set_connected(false);
+  EXPECT_FALSE(p.state().status & PROPRIO_SHM_DEV_CONNECTED);
+  EXPECT_FALSE(p.state().status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+}
+
+TEST(DevicePipeline, ImuMountedRotatedInsideTheDeviceIsUndone) {
+  // The chip is turned 90 deg about the device's x axis: chip z = device -y.
+  DevicePipelineConfig cfg;
+  cfg.use_magnetometer = false;
+  cfg.T_device_imu.orientation = glm::angleAxis(1.5707963f, glm::vec3(1.0f, 0.0f, 0.0f));
+  DevicePipeline p(cfg);
+  proprio::drivers::ImuSample s;
+  // Device lying with its +Y up -> in chip axes, up is R_imu_device * (0,1,0).
+  const glm::vec3 up_chip = glm::conjugate(cfg.T_device_imu.orientation) * glm::vec3(0.0f, 1.0f, 0.0f);
+  s.acc_mps2 = 9.81f * up_chip;
+  for (int i = 0; i < 2000; ++i) {
+    s.t_ns = i * 1'000'000;
+    p.push_sample(s, s.t_ns);
+  }
+  const glm::vec3 device_y_in_world = p.state().T_world_device.orientation * glm::vec3(0.0f, 1.0f, 0.0f);
+  EXPECT_NEAR(device_y_in_world.y, 1.0f, 1e-3f);
+}
+
+}  // namespace
