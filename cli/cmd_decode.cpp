@@ -134,13 +134,18 @@ int run_decode(int argc, char** argv) {
   const std::uint32_t layout_size = protocol != nullptr ? protocol->report_size : 0;
   auto* hydra = dynamic_cast<pd::razer::HydraParser*>(parser.get());
   Counts counts;
-  for (const auto& e : file.errors) std::fprintf(stderr, "%s\n", pd::to_string(e).c_str());
-  counts.rejected += file.errors.size();
-
   bool header_done = false, with_mag = false;
   std::int64_t t0 = 0;
   pd::ParsedReport out;
+  std::size_t next_error = 0;  // hex-line errors are reported in line order among the reports
+  auto flush_errors_before = [&](std::size_t line) {
+    for (; next_error < file.errors.size() && file.errors[next_error].line < line; ++next_error) {
+      std::fprintf(stderr, "%s\n", pd::to_string(file.errors[next_error]).c_str());
+      ++counts.rejected;
+    }
+  };
   for (const auto& report : file.reports) {
+    flush_errors_before(report.line);
     const pd::ParseError e = parser->parse(report.bytes, out);
     if (e != pd::ParseError::none) {
       std::fprintf(stderr, "line %zu: %s\n", report.line, describe(e, report.bytes, layout_size).c_str());
@@ -153,12 +158,13 @@ int run_decode(int argc, char** argv) {
       print_imu(out, header_done, with_mag, t0, counts);
     }
   }
+  flush_errors_before(static_cast<std::size_t>(-1));
   if (!header_done && hydra == nullptr) std::printf("t_ns,seq,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\n");
   std::fflush(stdout);
 
   const pd::ParseStats& st = parser->stats();
   std::fprintf(stderr,
-               "%zu %s from %zu reports; %zu rejected; dropped samples: %llu stale, %llu duplicate; %llu lost\n",
+               "%zu %s from %zu report lines; %zu rejected; dropped samples: %llu stale, %llu duplicate; %llu lost\n",
                counts.rows, hydra != nullptr ? "poses" : "samples", file.reports.size() + file.errors.size(),
                counts.rejected, static_cast<unsigned long long>(st.stale),
                static_cast<unsigned long long>(st.duplicates), static_cast<unsigned long long>(st.lost));
