@@ -1,0 +1,100 @@
+// End-to-end replay of shared clips: `propriod --fake-replay CLIP --deterministic --record`
+// must score within 1.5 cm MPJPE of what `proprio solve` reaches on the same clip from
+// perfect poses (bvh_eval.py export). Needs ../shared (data + tools) and python3-numpy;
+// reported as SKIPPED, loudly, when they are absent.
+#include <gtest/gtest.h>
+
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+const std::string kShared = PROPRIO_SHARED_DIR;
+const std::string kBin = PROPRIO_BIN_DIR;
+
+bool exists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+int run(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Reads "mpjpe_cm" from bvh_eval.py score --json (a flat JSON object).
+double json_number(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return -1.0;
+  return std::strtod(text.c_str() + text.find(':', at) + 1, nullptr);
+}
+
+class Replay : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    if (!exists(kShared + "/data/mocap") || !exists(kShared + "/tools/bvh_eval.py")) {
+      GTEST_SKIP() << "SKIPPED LOUDLY: " << kShared << "/data/mocap or tools/bvh_eval.py is absent";
+    }
+    if (run("/usr/bin/python3 -c 'import numpy' 2>/dev/null") != 0) {
+      GTEST_SKIP() << "SKIPPED LOUDLY: /usr/bin/python3 with numpy is missing (apt-get install python3-numpy)";
+    }
+    char tmpl[] = "/tmp/proprio-e2e-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    if (!dir_.empty()) run("rm -rf '" + dir_ + "'");
+  }
+  std::string dir_;
+};
+
+TEST_P(Replay, WholeChainIsWithinOneAndAHalfCentimetresOfThePerfectInputSolver) {
+  const std::string clip = GetParam();
+  const std::string bvh = kShared + "/data/mocap/" + clip + ".bvh";
+  const std::string prefix = dir_ + "/" + clip;
+  const std::string py = "/usr/bin/python3 " + kShared + "/tools/bvh_eval.py";
+  ASSERT_EQ(run(py + " export '" + bvh + "' --out-prefix '" + prefix + "' >/dev/null"), 0);
+
+  // Perfect poses -> solver.
+  ASSERT_EQ(run(kBin + "/proprio solve --in '" + prefix + ".sparse.csv' --out '" + prefix +
+                ".solve.csv' >/dev/null"),
+            0);
+  // The whole chain: fake devices speaking the real wire formats, parsers, fusion, solver.
+  const std::string shm = "proprio-e2e-" + std::to_string(::getpid()) + "-" + clip;
+  ASSERT_EQ(run(kBin + "/propriod --fake-replay '" + bvh + "' --deterministic --seed 7 --shm '" + shm +
+                "' --record '" + prefix + ".e2e.csv' 2>'" + prefix + ".log'"),
+            0)
+      << "propriod failed; see its log";
+  ASSERT_EQ(run(py + " score --gt '" + prefix + ".gt.csv' --pred '" + prefix + ".solve.csv' --json '" + prefix +
+                ".solve.json' >/dev/null"),
+            0);
+  ASSERT_EQ(run(py + " score --gt '" + prefix + ".gt.csv' --pred '" + prefix + ".e2e.csv' --json '" + prefix +
+                ".e2e.json' >/dev/null"),
+            0);
+  const double perfect = json_number(prefix + ".solve.json", "mpjpe_cm");
+  const double chain = json_number(prefix + ".e2e.json", "mpjpe_cm");
+  ASSERT_GT(perfect, 0.0);
+  ASSERT_GT(chain, 0.0);
+  std::printf("%s: MPJPE perfect-input solve %.2f cm, end-to-end %.2f cm (+%.2f)\n", clip.c_str(), perfect,
+              chain, chain - perfect);
+  EXPECT_LE(chain, perfect + 1.5);
+  ::shm_unlink(("/" + shm + ".lock").c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedClips, Replay,
+                         ::testing::Values("dataset-1_bow_normal_001", "dataset-2_walk_normal_001",
+                                           "cmu_002_06", "dataset-2_wave-right-hand_normal_001"));
+
+}  // namespace
