@@ -140,10 +140,16 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   pi.standing_head_height_m = b.head_joint_height_m;
   classifier_.Run(pi, posture_);
 
-  // 5. Pelvis from the neck and the posture.
+  // How upright the trunk must be for this neck height (1: standing/walking, 0: bent ~35
+  // deg or more). An upright body stands over its pelvis, a bent one over its feet.
+  const float cos_lo = 0.82f, cos_hi = 0.97f;  // trunk tilts of ~35 and ~14 deg
+  const float upright = std::clamp(
+      (neck.y - (b.pelvis_height_m + trunk * cos_lo)) / (trunk * (cos_hi - cos_lo)), 0.0f, 1.0f);
+
+  // 5. Pelvis from the neck and the posture; walking (upright, feet lagging) is not a lean.
   PelvisInput pin;
   pin.neck_m = neck;
-  pin.support_centre_m = support;
+  pin.support_centre_m = support + (Flat(neck) - support) * upright;
   pin.heading_rad = heading;
   pin.standing_pelvis_height_m = b.pelvis_height_m;
   pin.trunk_length_m = trunk;
@@ -203,8 +209,6 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   si.t_ns = in.t_ns;
   // Balance point: an upright body stands over its pelvis; a bent one over its feet, so
   // crouching and leaning never walk the feet (unless the neck gets out of reach).
-  const float cos_lo = 0.82f, cos_hi = 0.97f;  // trunk tilts of ~35 and ~14 deg
-  float upright = std::clamp((neck.y - (b.pelvis_height_m + trunk * cos_lo)) / (trunk * (cos_hi - cos_lo)), 0.0f, 1.0f);
   const glm::vec3 reach = Flat(neck) - support;
   const float reach_m = glm::length(reach);
   glm::vec3 balance = support + reach * upright;
