@@ -219,10 +219,13 @@ void ImuFilter::update_mag(const glm::vec3& mag_uT, const glm::quat& q6, float d
     mag_ref_norm_ += g_ref * (norm - mag_ref_norm_);
     mag_ref_dip_ += g_ref * (dip - mag_ref_dip_);
     mag_disturbed_s_ = 0.0f;
+    // The candidate restarts at every undisturbed sample, so its matching time counts
+    // disturbed time only.
     mag_cand_norm_ = norm;
     mag_cand_dip_ = dip;
-    mag_cand_time_s_ += dt_s;
-    if (mag_cand_time_s_ >= p_.mag_new_field_first_s) mag_ref_accepted_once_ = true;
+    mag_cand_time_s_ = 0.0f;
+    mag_undisturbed_s_ += dt_s;
+    if (mag_undisturbed_s_ >= p_.mag_new_field_first_s) mag_ref_accepted_once_ = true;
     flags_.mag_disturbed = false;
   } else {
     mag_disturbed_s_ += dt_s;

@@ -41,10 +41,10 @@ struct ImuFilterParams {
   float gyr_noise_radps = 0.0025f;
   float bias_sigma_init_radps = 0.5f * 0.0174532925f;
   float bias_forget_s = 1000.0f;  // bias uncertainty grows back to sigma_init over this time
-  float bias_motion_psd = 5e-3f;  // noise density of the tilt-correction rate, (rad/s)^2 * s
+  float bias_motion_psd = 2e-3f;  // noise density of the tilt-correction rate, (rad/s)^2 * s
   float bias_clip_radps = 2.0f * 0.0174532925f;
   // Gyro scale-factor error per axis, observed like the bias but through rate x rotation.
-  float scale_sigma_init = 0.01f;
+  float scale_sigma_init = 0.02f;  // MEMS scale tolerance is ~1-3 %
   float scale_clip = 0.03f;
   float bias_converged_radps = 0.1f * 0.0174532925f;
 
@@ -148,6 +148,7 @@ class ImuFilter {
   float mag_cand_dip_ = 0.0f;
   float mag_cand_time_s_ = 0.0f;
   float mag_disturbed_s_ = 0.0f;
+  float mag_undisturbed_s_ = 0.0f;
   float head_rejected_s_ = 0.0f;
   bool mag_ref_accepted_once_ = false;
 
