@@ -102,7 +102,10 @@ bool ControlServer::start(const ControlServerOptions& options, std::string& erro
   if (::chmod(options_.socket_path.c_str(), static_cast<mode_t>(options_.mode)) != 0) {
     return fail("cannot chmod control socket");
   }
-  if (options_.group && ::chown(options_.socket_path.c_str(), static_cast<uid_t>(-1), *options_.group) != 0) {
+  // The socket already has the daemon's group when that is the one configured: no chown needed.
+  struct stat st {};
+  if (options_.group && (::stat(options_.socket_path.c_str(), &st) != 0 || st.st_gid != *options_.group) &&
+      ::chown(options_.socket_path.c_str(), static_cast<uid_t>(-1), *options_.group) != 0) {
     return fail("cannot give group " + std::to_string(*options_.group) + " to control socket");
   }
   if (::listen(listen_fd_, 16) != 0) return fail("cannot listen on control socket");
