@@ -96,8 +96,8 @@ Reports psvr_reports() {
   Reports out;
   for (std::size_t i = 0; i < kReports; ++i) {
     std::vector<std::uint8_t> r(psvr::kSensorReportSize, 0);
-    put32(r, psvr::kSample0, static_cast<std::uint32_t>((2 * i) << 17));
-    put32(r, psvr::kSample1, static_cast<std::uint32_t>((2 * i + 1) << 17));
+    put32(r, psvr::kSample0, static_cast<std::uint32_t>(i << 18));  // 64 reports close the 24-bit wrap
+    put32(r, psvr::kSample1, static_cast<std::uint32_t>((i << 18) + 500));
     put16(r, psvr::kSample0 + psvr::kSampleAccel, 16384);
     r[psvr::kSeq] = static_cast<std::uint8_t>(i * 4);
     out.push_back(r);

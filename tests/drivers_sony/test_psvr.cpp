@@ -161,6 +161,19 @@ TEST(PsvrParser, WrongSizesAreRejected) {
   auto longer = good;
   longer.push_back(0);
   EXPECT_EQ(parser.parse(longer, out), ParseError::too_long);
-  EXPECT_EQ(parser.stats().rejected, 3u);
-  EXPECT_EQ(parser.stats().reports, 0u);
+  // Samples 6 ms apart cannot come from one report: e.g. a 0x86 calibration page.
+  EXPECT_EQ(parser.parse(sensor_report(0, 1000, 7000, {}, {}), out), ParseError::bad_value);
+  EXPECT_EQ(parser.parse(sensor_report(0, 0xFFFFF0u, 0x000100u, {}, {}), out), ParseError::none);  // 272 us, wrapped
+  EXPECT_EQ(parser.stats().rejected, 4u);
+  EXPECT_EQ(parser.stats().reports, 1u);
+}
+
+TEST(PsvrParser, RealCalibrationPagesAreNotSensorReports) {
+  std::string why;
+  const auto pages = sony_test::load_hex("sony-psvr/control-report-0x86-calibration-pages.hex", why);
+  SONY_SKIP_IF_MISSING(pages, why);
+  PsvrParser parser;
+  ParsedReport out;
+  for (const auto& page : pages) EXPECT_EQ(parser.parse(page, out), ParseError::bad_value);
+  EXPECT_EQ(parser.stats().samples, 0u);
 }

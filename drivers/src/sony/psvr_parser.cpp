@@ -38,6 +38,14 @@ ParseError PsvrParser::parse(std::span<const std::uint8_t> report, ParsedReport&
     return ParseError::too_long;
   }
   const std::uint8_t* r = report.data();
+  // The two samples of one report are ~500 us apart (OpenHMD #110); anything else is not a
+  // sensor report (e.g. a control-interface reply sent to the wrong parser).
+  const std::uint32_t spacing =
+      (le_u32(r + psvr::kSample1 + psvr::kSampleTick) - le_u32(r + psvr::kSample0 + psvr::kSampleTick)) & 0xFFFFFFu;
+  if (spacing > psvr::kMaxSampleSpacingTicks) {
+    ++stats_.rejected;
+    return ParseError::bad_value;
+  }
   out.input.buttons = r[psvr::kButtons];
   out.input.axes[0] = static_cast<float>(le_u16(r + psvr::kProximity)) / 1023.0f;
   out.input.axes[1] = static_cast<float>(le_u16(r + psvr::kVolume)) / 65535.0f;

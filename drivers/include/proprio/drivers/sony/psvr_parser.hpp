@@ -6,6 +6,7 @@
 // Scale (Monado): accel / 16384 -> g; gyro * 0.00105 -> rad/s (Monado calls the unit
 // "unknown"; it matches a +-2000 deg/s gyro at 16.4 counts per deg/s).
 // No real sensor report was ever published; tests build reports from these offsets.
+// A report whose two sample ticks are more than 5 ms apart is rejected as bad_value.
 //
 // InputState: buttons = byte 0; axes[0] = proximity 0..1 (raw / 1023); axes[1] = volume
 // as sent (raw u16 / 65535). Battery: none (-1).
@@ -35,6 +36,8 @@ inline constexpr std::size_t kSeq = 63;
 inline constexpr unsigned kTickBits = 24;
 inline constexpr TickPeriod kTickPeriod = TickPeriod::from_hz(1'000'000);
 inline constexpr unsigned kSeqBits = 8;
+// Largest tick step between the two samples of one report we accept (nominal ~500).
+inline constexpr std::uint32_t kMaxSampleSpacingTicks = 5'000;
 inline constexpr float kAccelCountsPerG = 16384.0f;
 inline constexpr float kGyroRadpsPerCount = 0.00105f;
 }  // namespace psvr
