@@ -26,12 +26,13 @@ struct TrialLimit {
 
 // Reached (9D / 6D): see docs/fusion.md; limits are those plus about 0.1 deg.
 constexpr TrialLimit kLimits[] = {
-    {"05_", 0.96, 0.92}, {"07_", 1.71, 1.57}, {"10_", 0.96, 1.37},
-    {"15_", 1.84, 1.10}, {"21_", 1.65, 4.22}, {"24_", 1.69, 1.18},
-    {"26_", 1.61, 1.11}, {"30_", 1.62, 4.35}, {"34_", 4.32, 3.69},
+    {"05_", 0.97, 0.92}, {"07_", 1.69, 1.60}, {"10_", 0.96, 1.37},
+    {"15_", 1.88, 1.06}, {"21_", 1.54, 4.73}, {"24_", 1.64, 1.14},
+    {"26_", 1.61, 1.12}, {"30_", 1.81, 3.35}, {"34_", 1.51, 3.30},
 };
-constexpr double kMaxMean9d = 1.82;
-constexpr double kMaxMean6d = 2.17;
+// Reached 1.41 / 1.96; the targets are 2.0 / 2.0.
+constexpr double kMaxMean9d = 1.46;
+constexpr double kMaxMean6d = 2.00;
 
 std::string broad_dir() { return std::string(PROPRIO_SHARED_DIR) + "/data/imu/broad"; }
 
