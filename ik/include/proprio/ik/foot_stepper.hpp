@@ -18,12 +18,12 @@ struct StepperParams {
   float step_threshold_m = 0.14f;     // foot this far from its spot -> step
   float walk_threshold_m = 0.05f;     // smaller threshold while walking (keep the rhythm)
   float support_radius_m = 0.16f;     // balance point this far from the feet centre -> step
-  float turn_threshold_rad = 0.52f;   // foot yaw this far from the heading -> step (30 deg)
-  float swing_time_s = 0.36f;
+  float turn_threshold_rad = 0.9f;    // foot yaw this far from the heading -> step (~50 deg)
+  float swing_time_s = 0.45f;
   float lift_m = 0.06f;               // ankle lift at mid-swing
   float max_heel_lift_m = 0.07f;      // a planted foot out of reach may raise its ankle this much
   float walk_speed_mps = 0.35f;       // balance-point speed above which the gait is `walk`
-  float lead_time_s = 0.30f;          // place the swing foot where the body is going
+  float lead_time_s = 0.20f;          // place the swing foot where the body is going
 };
 
 struct FootState {
