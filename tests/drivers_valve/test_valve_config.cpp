@@ -187,3 +187,35 @@ TEST(ValveProtocol, StartupTablesAreData) {
   EXPECT_EQ(p->report_size, 52u);
   EXPECT_TRUE(p->keepalive.empty());
 }
+
+TEST(ValveImu, DeviceClockRestartStartsANewEpochWithoutGoingBack) {
+  pv::ImuReportParser parser(pv::Variant::index_hmd, pv::default_calibration(pv::Variant::index_hmd));
+  pd::ParsedReport out;
+  const std::array<std::int16_t, 6> raw{0, 0, 8192, 0, 0, 0};
+  parser.parse(imu_report(raw, 2'000'000'000u, 10), out);  // stale first report
+  parser.parse(imu_report(raw, 2'000'144'000u, 13), out);
+  ASSERT_EQ(out.count, 3u);
+  const std::int64_t last_t = out.samples[2].t_ns;
+  const std::uint64_t last_seq = out.samples[2].seq;
+  // Ticks ~40 s older than the stream: the device restarted its clock.
+  ASSERT_EQ(parser.parse(imu_report(raw, 100'000'000u, 0), out), pd::ParseError::none);
+  ASSERT_EQ(out.count, 3u);
+  EXPECT_EQ(out.samples[0].t_ns, last_t + 1'000'000);  // one nominal period later
+  EXPECT_EQ(out.samples[1].t_ns - out.samples[0].t_ns, 1'000'000);
+  EXPECT_EQ(out.samples[0].seq, last_seq + 1);
+  // And the new epoch continues normally.
+  ASSERT_EQ(parser.parse(imu_report(raw, 100'144'000u, 3), out), pd::ParseError::none);
+  ASSERT_EQ(out.count, 3u);
+  EXPECT_EQ(out.samples[0].t_ns, last_t + 4'000'000);
+  EXPECT_EQ(parser.stats().lost, 0u);
+}
+
+TEST(ValveImu, SlightlyOlderReportIsDuplicatesNotARestart) {
+  pv::ImuReportParser parser(pv::Variant::index_hmd, pv::default_calibration(pv::Variant::index_hmd));
+  pd::ParsedReport out;
+  const std::array<std::int16_t, 6> raw{0, 0, 8192, 0, 0, 0};
+  parser.parse(imu_report(raw, 50'000'000u, 10), out);
+  parser.parse(imu_report(raw, 50'144'000u, 13), out);
+  ASSERT_EQ(parser.parse(imu_report(raw, 40'000'000u, 200), out), pd::ParseError::none);  // 0.2 s older
+  EXPECT_EQ(out.count, 0u);
+}

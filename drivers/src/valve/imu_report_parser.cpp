@@ -83,6 +83,8 @@ void ImuReportParser::reset() noexcept {
   first_report_seen_ = false;
   stream_started_ = false;
   newest_ticks_ = 0;
+  epoch_offset_ns_ = 0;
+  last_t_ns_ = 0;
   last_seq_ = 0;
   seq64_ = 0;
   stats_ = {};
@@ -126,22 +128,42 @@ ParseError ImuReportParser::parse(std::span<const std::uint8_t> report, ParsedRe
   // Unwrap every slot against the newest accepted tick (or the first slot when starting), then
   // visit them oldest first: the ring order is not the time order.
   TickUnwrapper ticks = ticks_;
-  if (!ticks.started()) ticks.update_ticks(slots[0].ticks);
   std::int64_t t[kImuSlots];
-  for (std::size_t i = 0; i < kImuSlots; ++i) t[i] = ticks.peek_ticks(slots[i].ticks);
-  std::size_t order[kImuSlots] = {0, 1, 2};
-  for (std::size_t i = 1; i < kImuSlots; ++i) {
-    for (std::size_t j = i; j > 0 && t[order[j]] < t[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
+  std::size_t order[kImuSlots];
+  auto unwrap_and_order = [&] {
+    if (!ticks.started()) ticks.update_ticks(slots[0].ticks);
+    for (std::size_t i = 0; i < kImuSlots; ++i) {
+      t[i] = ticks.peek_ticks(slots[i].ticks);
+      order[i] = i;
+    }
+    for (std::size_t i = 1; i < kImuSlots; ++i) {
+      for (std::size_t j = i; j > 0 && t[order[j]] < t[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
+    }
+  };
+  unwrap_and_order();
+  bool restarted = false;
+  std::int64_t epoch_offset_ns = epoch_offset_ns_;
+  if (stream_started_ && t[order[kImuSlots - 1]] < newest_ticks_ - kRestartTicks) {
+    // The device clock restarted: unwrap afresh and continue time one period after the last sample.
+    ticks.reset();
+    unwrap_and_order();
+    const std::int64_t period_ns = ticks_to_ns(variant_info(variant_).nominal_period_ticks, ticks.period());
+    epoch_offset_ns = last_t_ns_ + period_ns - ticks_to_ns(t[order[0]], ticks.period());
+    restarted = true;
   }
 
   for (std::size_t k = 0; k < kImuSlots; ++k) {
     const std::size_t i = order[k];
-    if (stream_started_ && t[i] <= newest_ticks_) {
+    const bool continuing = stream_started_ && !restarted;
+    if (continuing && t[i] <= newest_ticks_) {
       ++stats_.duplicates;
       continue;
     }
     const RawSlot& s = slots[i];
-    if (stream_started_) {
+    if (restarted) {
+      seq64_ += 1;  // the gap across a restart is unknown; count no loss
+      restarted = false;
+    } else if (stream_started_) {
       // Forward step of the 8-bit sequence; ticks already said this sample is newer.
       const auto step = static_cast<std::uint8_t>(s.seq - last_seq_);
       const std::uint64_t forward = step == 0 ? 1 : step;
@@ -156,7 +178,8 @@ ParseError ImuReportParser::parse(std::span<const std::uint8_t> report, ParsedRe
     ticks.update_ticks(s.ticks);
 
     ImuSample& sample = out.samples[out.count++];
-    sample.t_ns = ticks_to_ns(t[i], ticks.period());
+    sample.t_ns = ticks_to_ns(t[i], ticks.period()) + epoch_offset_ns;
+    last_t_ns_ = sample.t_ns;
     sample.seq = seq64_;
     sample.acc_mps2 = glm::vec3(s.acc[0], s.acc[1], s.acc[2]) * acc_k_ - calibration_.acc_bias_mps2;
     sample.gyr_radps = glm::vec3(s.gyr[0], s.gyr[1], s.gyr[2]) * gyr_k_ - calibration_.gyro_bias_radps;
@@ -164,6 +187,7 @@ ParseError ImuReportParser::parse(std::span<const std::uint8_t> report, ParsedRe
     sample.has_mag = false;
   }
   ticks_ = ticks;
+  epoch_offset_ns_ = epoch_offset_ns;
   stats_.samples += out.count;
   return ParseError::none;
 }

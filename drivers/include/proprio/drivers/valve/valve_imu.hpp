@@ -29,6 +29,7 @@ inline constexpr std::size_t kImuReportSize = 52;
 inline constexpr std::size_t kImuSlots = 3;
 inline constexpr std::size_t kImuSlotSize = 17;
 inline constexpr std::int64_t kTickHz = 48'000'000;
+inline constexpr std::int64_t kRestartTicks = kTickHz;  // 1 s
 
 enum class Variant : std::uint8_t { vive_hmd, index_hmd, index_controller };
 
@@ -74,6 +75,9 @@ struct VariantInfo {
 // Stateful parser for one IMU stream. The first report after construction/reset() is dropped
 // and its samples counted as stale: the device's ring still holds samples from before the
 // stream started (seen in the Index HMD and wired controller captures, 18 s / 10 s off).
+// A report whose every sample is more than kRestartTicks older than the newest one means the
+// device clock restarted under an open stream: the parser starts a new epoch there, with time
+// continuing one nominal period after the last sample, so t_ns never goes backwards.
 class ImuReportParser final : public ImuParser {
  public:
   ImuReportParser(Variant variant, const ImuCalibration& calibration) noexcept;
@@ -90,6 +94,8 @@ class ImuReportParser final : public ImuParser {
   glm::vec3 acc_k_{0.0f};  // range / 32768 * scale, per axis
   glm::vec3 gyr_k_{0.0f};
   TickUnwrapper ticks_{32, TickPeriod::from_hz(kTickHz)};
+  std::int64_t epoch_offset_ns_ = 0;  // added to the tick time after a device clock restart
+  std::int64_t last_t_ns_ = 0;
   bool first_report_seen_ = false;
   bool stream_started_ = false;
   std::int64_t newest_ticks_ = 0;
