@@ -50,7 +50,11 @@ bool IndexReportSource::next(FakeReport& out) noexcept {
     ++index_;
     s.reading.t_ns = s.truth.t_ns;
     s.reading.seq = encoder_.next_seq();
-    if (out.sample_count == out.samples.size()) out.sample_count = 0;  // cannot happen: <= 3 per report
+    // The encoder sends at most 3 new samples per report (its ring); keep the newest 3.
+    if (out.sample_count == out.samples.size()) {
+      std::rotate(out.samples.begin(), out.samples.begin() + 1, out.samples.end());
+      --out.sample_count;
+    }
     out.samples[out.sample_count++] = s;
     if (encoder_.push(s, bytes)) {
       out.t_ns = t_ns;
