@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include "proprio/drivers/fake/bvh.hpp"
 #include "proprio/drivers/fake/bvh_motion.hpp"
 #include "shared_data.hpp"
