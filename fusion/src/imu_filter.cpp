@@ -67,6 +67,10 @@ void ImuFilter::start(const drivers::ImuSample& s) noexcept {
 }
 
 bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
+  // A non-finite reading (corrupt report) is dropped rather than poisoning the state.
+  const float sum = s.gyr_radps.x + s.gyr_radps.y + s.gyr_radps.z + s.acc_mps2.x + s.acc_mps2.y +
+                    s.acc_mps2.z;
+  if (!std::isfinite(sum)) return false;
   if (!started_) {
     start(s);
     return true;
@@ -144,7 +148,9 @@ bool ImuFilter::update(const drivers::ImuSample& s) noexcept {
   if (!flags_.at_rest && settled) update_bias_motion(corr_E, dt_s);
 
   // 5. Heading.
-  if (use_mag_ && s.has_mag) update_mag(s.mag_uT, q6, dt_s);
+  if (use_mag_ && s.has_mag && std::isfinite(s.mag_uT.x + s.mag_uT.y + s.mag_uT.z)) {
+    update_mag(s.mag_uT, q6, dt_s);
+  }
   return true;
 }
 

@@ -152,6 +152,18 @@ TEST(ImuFilterSynthetic, DuplicateAndBackwardTimestampsAreIgnored) {
 }
 
 // The 6D output does not depend on the magnetometer (heading is decoupled).
+TEST(ImuFilterSynthetic, NonFiniteSamplesAreDropped) {
+  ImuFilter f;
+  for (int i = 0; i < 100; ++i) f.update(make_sample(i * kDt285Hz_ns, kTilted, glm::vec3(0.0f)));
+  drivers::ImuSample bad = make_sample(100 * kDt285Hz_ns, kTilted, glm::vec3(0.0f));
+  bad.gyr_radps.y = INFINITY;
+  EXPECT_FALSE(f.update(bad));
+  drivers::ImuSample bad_mag = make_sample(101 * kDt285Hz_ns, kTilted, glm::vec3(0.0f));
+  bad_mag.mag_uT.x = NAN;
+  EXPECT_TRUE(f.update(bad_mag));
+  EXPECT_LT(angle_deg(f.quat_9d(), kTilted), 0.1f);
+}
+
 TEST(ImuFilterSynthetic, SixDIsIndependentOfMagnetometer) {
   ImuFilter with_mag;
   ImuFilter without;
