@@ -29,12 +29,21 @@ bool has_device_calibration(const ImuParser& parser) {
   return true;
 }
 
+// Identification replies the start-up also reads (firmware 0xA3 / 0x20, MAC 0x12, pairing
+// 0x09, devices.md): they carry no calibration, so the parser is not asked about them.
+bool is_info_report(std::string_view name, std::uint8_t id) {
+  if (name.rfind("ds4", 0) == 0) return id == 0xa3 || id == 0x12;
+  if (name.rfind("dualsense", 0) == 0) return id == 0x20 || id == 0x09;
+  return false;
+}
+
 // Feeds every configured feature report through the parser; the first bad one is an error,
 // and so is a set of reports that does not complete the calibration.
 bool feed_config(ImuParser& parser, std::string_view name, const ParserConfig& config, std::string& error) {
   if (config.feature_reports.empty()) return true;
   for (std::size_t i = 0; i < config.feature_reports.size(); ++i) {
     const auto& report = config.feature_reports[i];
+    if (!report.empty() && is_info_report(name, report[0])) continue;
     ParsedReport scratch;
     const ParseError e = parser.parse(report, scratch);
     if (e != ParseError::none) {
