@@ -288,6 +288,24 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
     out.joint_flags[index(Bone::leftHand) + s * 4] =
         hand_ok[s] ? (kJointTracked | kJointValid) : (kJointInferred | kJointValid);
   }
+  // 10. Teleport (second engineer's TeleportJob): the hand whose button is held aims; the
+  // same hand's release confirms. Joints stay in play space; world_offset maps them.
+  const std::array<const ControllerInput*, 2> pads{&in.left_input, &in.right_input};
+  if (!locomotion_.arc_active) {
+    if (pads[1]->teleport_pressed) teleport_hand_ = 1;
+    else if (pads[0]->teleport_pressed) teleport_hand_ = 0;
+  }
+  const auto th = static_cast<std::size_t>(teleport_hand_);
+  TeleportJob tj;
+  tj.params = cfg_.teleport;
+  tj.T_play_aim = Pose{hands[th]->pose.position_m, q_hand[th]};
+  tj.aim_valid = hand_ok[th];
+  tj.T_play_head = head_pose;
+  tj.controller = *pads[th];
+  tj.locomotion = &locomotion_;
+  tj.Run();
+  out.locomotion = locomotion_;
+
   out.posture = posture_.state;
   out.posture_confidence = posture_.confidence;
   out.calibration = calibration_;

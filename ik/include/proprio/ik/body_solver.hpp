@@ -14,6 +14,7 @@
 #include "proprio/ik/pelvis_placement.hpp"
 #include "proprio/ik/posture/classifier.hpp"
 #include "proprio/ik/skeleton.hpp"
+#include "proprio/ik/teleport.hpp"
 #include "proprio/ik/tpose_calibration.hpp"
 
 namespace proprio::ik {
@@ -32,6 +33,7 @@ struct BodySolverConfig {
   float spine_bend_limit_rad = 0.45f;  // per spine joint
   float chest_twist_share = 0.3f;      // of the head's and hands' yaw off the pelvis
   float travel_smoothing_s = 0.12f;    // low-pass of the body's travel velocity
+  TeleportParams teleport{};
 };
 
 // Extra per-frame diagnostics (not published in the shm frame).
@@ -76,6 +78,8 @@ class BodySolver {
   glm::vec3 neck_velocity_mps_{0.0f};
   std::int64_t last_t_ns_ = 0;
   PostureOutput posture_{};
+  Locomotion locomotion_{};  // teleport arc and accumulated world offset (persists)
+  int teleport_hand_ = 1;    // controller that aims (0 left, 1 right)
   BodyDiagnostics diag_{};
   bool has_last_ = false;
 };
