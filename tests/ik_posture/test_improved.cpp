@@ -118,7 +118,23 @@ TEST(Improved, WalkingIsAStepAndStoppingEndsIt) {
   EXPECT_EQ(out.state, Posture::step);
   EXPECT_GE(first_step, 1);
   EXPECT_LE(first_step, 15);  // within a quarter second
-  EXPECT_EQ(Feed(c, f, head, 30), Posture::stand);
+  // Still but far ahead of the (old) support centre: still a step, until the frame's owner
+  // re-plants the support under the body; then it is stand again.
+  EXPECT_EQ(Feed(c, f, head, 30), Posture::step);
+  EXPECT_EQ(Feed(c, f, {0, kH, 0}, 30), Posture::stand);
+}
+
+TEST(ImprovedCues, UprightHeadAwayFromTheFeetIsAStepADroppedOneIsNot) {
+  const pp::ImprovedParams p;
+  float m = 0.0f;
+  pp::ImprovedCues c;
+  c.offset_frac = p.step_offset_frac + 0.05f;
+  EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::step);
+  c.height_frac = 0.85f;  // the head went forward *and* down: bending, not stepping
+  EXPECT_NE(pp::ClassifyCues(p, c, Posture::stand, m), Posture::step);
+  c = {};
+  c.offset_frac = p.step_offset_frac - 0.05f;
+  EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::stand);
 }
 
 TEST(Improved, ConfidenceIsLowNearAThresholdAndHighFarFromIt) {
@@ -143,7 +159,7 @@ TEST(Improved, TimeGoingBackwardsRestartsTheSpeedFilter) {
   PostureClassifier c(PostureMode::improved);
   PostureOutput out;
   ASSERT_TRUE(c.Run(Input(100, {0, kH, 0}), out));
-  // A 2 m jump backwards in time must not read as a 120 m/s walk.
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE(c.Run(Input(50 + i, {2.0f, kH, 0}), out));
+  // A 0.2 m jump backwards in time must not read as a 12 m/s walk.
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(c.Run(Input(50 + i, {0.2f, kH, 0}), out));
   EXPECT_EQ(out.state, Posture::stand);
 }

@@ -44,6 +44,10 @@ Posture ClassifyCues(const ImprovedParams& prm, const ImprovedCues& c, Posture c
     margin = std::min((c.speed_mps - step_speed) / prm.step_enter_speed_mps, height_margin);
     return Posture::step;
   }
+  if (c.offset_frac > prm.step_offset_frac && c.height_frac > prm.upright_height_frac) {
+    margin = std::min(c.offset_frac - prm.step_offset_frac, c.height_frac - prm.upright_height_frac);
+    return Posture::step;
+  }
   if (c.height_frac > prm.jump_height_frac) {
     margin = c.height_frac - prm.jump_height_frac;
     return Posture::step;
@@ -91,6 +95,7 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   cues.height_frac = in.head_body_m.y / h_m;
   cues.speed_mps = st.speed_mps;
   cues.vertical_speed_mps = st.vertical_speed_mps;
+  cues.offset_frac = std::hypot(in.head_body_m.x, in.head_body_m.z) / h_m;
   cues.pitch_rad = HeadPitch_rad(in.head_orientation_body);
   if (in.hands_valid) {
     cues.lowest_hand_frac = std::min(in.left_hand_body_m.y, in.right_hand_body_m.y) / h_m;

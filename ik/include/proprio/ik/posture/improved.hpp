@@ -23,6 +23,11 @@ struct ImprovedParams {
   // A squat also moves the head forward fast, but mostly downwards: horizontal speed only
   // counts as walking while the vertical speed is below this fraction of it.
   float step_max_vertical_ratio = 0.6f;
+  // Upright head this far (horizontally) from the body-frame origin: the weight is ahead of
+  // the feet, i.e. walking. Needed inside the solver, whose origin follows the feet, so the
+  // head's body-frame speed alone under-reads walking (docs/posture.md).
+  float step_offset_frac = 0.15f;
+  float upright_height_frac = 0.95f;
   float jump_height_frac = 1.05f;      // head this far above standing: the feet left the floor
   float step_min_height_frac = 0.80f;  // no steps while the head is this low (squatting)
   float speed_tau_s = 0.10f;           // low-pass of the head speed
@@ -60,6 +65,7 @@ struct ImprovedCues {
   float vertical_speed_mps = 0.0f;
   float pitch_rad = 0.0f;     // head forward vector above the horizontal (down < 0)
   float lowest_hand_frac = 1.0f;  // lower hand height / h; 1 when the hands are invalid
+  float offset_frac = 0.0f;       // horizontal head distance from the body-frame origin / h
 };
 [[nodiscard]] Posture ClassifyCues(const ImprovedParams& params, const ImprovedCues& cues,
                                    Posture current, float& margin) noexcept;
