@@ -12,9 +12,11 @@
 
 #include "proprio/core/clock.hpp"
 #include "proprio/daemon/config.hpp"
+#include "proprio/daemon/control.hpp"
 #include "proprio/daemon/notify.hpp"
 #include "proprio/daemon/runtime.hpp"
 #include "proprio/daemon/signals.hpp"
+#include "proprio/shm.h"
 
 namespace {
 
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
                "  --fake[=SCENARIO]  fake devices speaking the real wire formats (scenarios: demo, tpose,\n"
                "                     idle, crouch, lean, step, walk, turn, reach, wave; default demo)",
                "propriod"};
+  std::string control_socket;
   std::string config_path, check_config_path, replay, record, record_format = "joints-csv", shm_name;
   double rate_hz = 0, seconds = 0, speed = 1.0;
   std::uint64_t seed = 0;
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Solver and publish rate in Hz (default 500)");
   app.add_option("--shm", shm_name, "Shared-memory segment name (default proprio)");
   app.add_option("--seconds", seconds, "Stop after this many seconds");
+  app.add_option("--control-socket", control_socket, "Unix socket for proprio status/calibrate/... (default from config)");
   app.add_option("--record", record, "Write every solved frame to this file");
   app.add_option("--record-format", record_format, "joints-csv (bvh_eval.py score)");
   CLI11_PARSE(app, argc, argv);
@@ -134,6 +138,38 @@ int main(int argc, char** argv) {
     }
   });
 
+  // The control socket is a convenience: a daemon that cannot bind it still publishes.
+  proprio::daemon::ControlServer control;
+  const auto started_ns = proprio::monotonic_now_ns();
+  control.on("status", [&](const nlohmann::json&) {
+    const auto st = runtime->status();
+    static const char* const kPosture[] = {"stand", "crouch", "lean", "step"};
+    nlohmann::json devices = nlohmann::json::array();
+    for (std::size_t i = 0; i < st.device_status.size(); ++i) {
+      devices.push_back({{"slot", i}, {"connected", (st.device_status[i] & PROPRIO_SHM_DEV_CONNECTED) != 0},
+                         {"status", st.device_status[i]}});
+    }
+    return nlohmann::json{{"ok", true},
+                          {"pid", ::getpid()},
+                          {"shm", options.shm.name},
+                          {"generation", st.generation},
+                          {"frames", st.frames},
+                          {"rate_hz", options.rate_hz},
+                          {"uptime_s", static_cast<double>(proprio::monotonic_now_ns() - started_ns) * 1e-9},
+                          {"source", options.replay_path.empty() ? "fake:" + options.scenario : options.replay_path},
+                          {"height_m", st.height_m},
+                          {"arm_span_m", st.arm_span_m},
+                          {"posture", kPosture[st.posture & 3u]},
+                          {"devices", devices}};
+  });
+  {
+    auto control_options = proprio::daemon::control_server_options(config.control, error);
+    if (!control_socket.empty() && control_options) control_options->socket_path = control_socket;
+    if (!control_options || !control.start(*control_options, error)) {
+      std::fprintf(stderr, "propriod: control socket disabled: %s\n", error.c_str());
+    }
+  }
+
   proprio::daemon::Notifier notifier;
   proprio::daemon::WatchdogPinger watchdog;
   proprio::daemon::RuntimeHooks hooks;
@@ -149,6 +185,7 @@ int main(int argc, char** argv) {
   };
   const int rc = runtime->run(stop, hooks, error);
   notifier.stopping();
+  control.stop();
   stop = true;
   watcher.join();
   const std::uint64_t frames = runtime->frames_published();

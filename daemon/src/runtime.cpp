@@ -138,6 +138,7 @@ struct Runtime::Impl {
   std::FILE* record = nullptr;
   std::int64_t last_recorded_frame = -1;
   std::atomic<bool> threads_stop{false};
+  Mailbox<Runtime::Status> status;
   std::thread tracking_thread;
 
   explicit Impl(const ik::BodySolverConfig& cfg) : solver(cfg) {}
@@ -198,6 +199,14 @@ struct Runtime::Impl {
     frame.publish_time_ns = monotonic_now_ns();
     writer->publish(frame);
     writer->heartbeat(publish_ns);
+    Runtime::Status st;
+    st.frames = writer->frames_published();
+    st.generation = writer->generation();
+    st.height_m = body.calibration.height_m;
+    st.arm_span_m = body.calibration.arm_span_m;
+    st.posture = static_cast<std::uint32_t>(body.posture);
+    for (std::size_t i = 0; i < st.device_status.size(); ++i) st.device_status[i] = frame.devices[i].status;
+    status.store(st);
   }
 
   void record_row(std::int64_t clip_frame, double time_s) {
@@ -334,7 +343,13 @@ Runtime::~Runtime() {
 }
 
 std::uint64_t Runtime::frames_published() const noexcept {
-  return impl_ && impl_->writer ? impl_->writer->frames_published() : 0;
+  return status().frames;
+}
+
+Runtime::Status Runtime::status() const noexcept {
+  Status s;
+  if (impl_) impl_->status.load(s);
+  return s;
 }
 
 int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::string& error) {

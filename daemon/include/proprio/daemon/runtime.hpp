@@ -4,6 +4,7 @@
 // motion time on one thread, as fast as possible, for replays that must be reproducible.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -51,6 +52,17 @@ class Runtime {
   int run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::string& error);
 
   [[nodiscard]] std::uint64_t frames_published() const noexcept;
+
+  // A snapshot for the control socket, safe to take from any thread.
+  struct Status {
+    std::uint64_t frames = 0;
+    std::uint64_t generation = 0;
+    float height_m = 0.0f;
+    float arm_span_m = 0.0f;
+    std::uint32_t posture = 0;
+    std::array<std::uint32_t, 3> device_status{};  // PROPRIO_SHM_DEV_* of head, left, right
+  };
+  [[nodiscard]] Status status() const noexcept;
 
  private:
   Runtime() = default;
