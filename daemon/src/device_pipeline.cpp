@@ -16,11 +16,12 @@ const glm::quat kQ_world_enu = glm::angleAxis(-1.57079632679f, glm::vec3(1.0f, 0
 
 constexpr std::int64_t kClockRelaxNsPerS = 1000;  // follow up to 1 ms/s (1000 ppm) of drift
 
-float yaw_of(const glm::quat& q) noexcept {
-  // Heading of the device's forward (-Z) axis about world +Y.
-  const glm::vec3 f = q * glm::vec3(0.0f, 0.0f, -1.0f);
-  if (f.x * f.x + f.z * f.z < 1e-8f) return 0.0f;  // looking straight up/down: undefined
-  return std::atan2(-f.x, -f.z);
+// Heading of `axis` (a device axis) about world +Y; atan2 conventions make both -Z
+// (forward) and +X (right) give the same angle for a pure turn.
+float yaw_of(const glm::quat& q, const glm::vec3& axis) noexcept {
+  const glm::vec3 a = q * axis;
+  if (axis.x != 0.0f) return std::atan2(-a.z, a.x);
+  return std::atan2(-a.x, -a.z);
 }
 
 float wrap_pi(float a) noexcept {
@@ -28,6 +29,16 @@ float wrap_pi(float a) noexcept {
   while (a < -3.14159265f) a += 6.28318531f;
   return a;
 }
+
+// Yaw of q_target relative to q_current, measured on the device axis that is most
+// horizontal in the target (forward is undefined when the device points up or down).
+float yaw_error(const glm::quat& q_target, const glm::quat& q_current) noexcept {
+  const glm::vec3 fwd = q_target * glm::vec3(0.0f, 0.0f, -1.0f);
+  const glm::vec3 axis = fwd.x * fwd.x + fwd.z * fwd.z > 0.5f ? glm::vec3(0.0f, 0.0f, -1.0f)
+                                                             : glm::vec3(1.0f, 0.0f, 0.0f);
+  return wrap_pi(yaw_of(q_target, axis) - yaw_of(q_current, axis));
+}
+
 
 }  // namespace
 
@@ -85,7 +96,7 @@ void DevicePipeline::feed_tracking(const Pose& T_world_device, std::int64_t t_ns
   // Heading: the IMU alone cannot know where "forward" is (no magnetometer, or a bent
   // field), the tracking system can. Pull the IMU's yaw towards the tracked yaw.
   if (state_.samples > 0) {
-    const float err = wrap_pi(yaw_of(T_world_device.orientation) - yaw_of(state_.T_world_device.orientation));
+    const float err = yaw_error(T_world_device.orientation, state_.T_world_device.orientation);
     float step = err;
     if (heading_fixed_ && has_tracking_) {
       const float dt = static_cast<float>(t_ns - last_tracked_ns_) * 1e-9f;

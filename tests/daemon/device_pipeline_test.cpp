@@ -22,8 +22,8 @@ TEST(DeviceClock, TakesTheLatencyFloorAndIgnoresLateArrivals) {
   EXPECT_EQ(c.to_host(5, 100), 100);
 }
 
-// A device lying still with its IMU axes equal to the device axes, sensor z up: the world
-// orientation must put the device's +Z... precisely: sensor z (up) maps to world +Y.
+// A device lying still with its IMU axes equal to the device axes and sensor z up: the
+// world orientation must map sensor z to world +Y.
 TEST(DevicePipeline, GravityMakesWorldUpAndTrackingSetsTheHeading) {
   DevicePipelineConfig cfg;
   cfg.use_magnetometer = false;
@@ -40,14 +40,15 @@ TEST(DevicePipeline, GravityMakesWorldUpAndTrackingSetsTheHeading) {
   EXPECT_TRUE(p.state().status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED);
   EXPECT_EQ(p.state().samples, 2000u);
 
-  // The tracking system says the device's forward (-Z) faces world +X (yaw -90 deg about +Y)
-  // while keeping sensor z up: the IMU heading must snap to it on the first pose.
+  // The tracking system says the device is turned -90 deg about world +Y while keeping sensor
+  // z up: the IMU heading must snap to it on the first pose. The device's forward (-Z) points
+  // at the floor here, so heading is judged on its right (+X) axis.
   const glm::quat q_up = glm::angleAxis(-1.5707963f, glm::vec3(1.0f, 0.0f, 0.0f));  // sensor z -> world y
   const glm::quat q_track = glm::angleAxis(-1.5707963f, glm::vec3(0.0f, 1.0f, 0.0f)) * q_up;
   proprio::Pose tracked{{0.1f, 1.6f, -0.2f}, q_track};
   p.feed_tracking(tracked, 2'000'000'000, 12);
-  const glm::vec3 fwd = p.state().T_world_device.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
-  const glm::vec3 fwd_track = q_track * glm::vec3(0.0f, 0.0f, -1.0f);
+  const glm::vec3 fwd = p.state().T_world_device.orientation * glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 fwd_track = q_track * glm::vec3(1.0f, 0.0f, 0.0f);
   EXPECT_NEAR(glm::dot(glm::normalize(glm::vec3(fwd.x, 0, fwd.z)), glm::normalize(glm::vec3(fwd_track.x, 0, fwd_track.z))),
               1.0f, 1e-3f);
   EXPECT_FLOAT_EQ(p.state().T_world_device.position_m.y, 1.6f);
@@ -56,7 +57,7 @@ TEST(DevicePipeline, GravityMakesWorldUpAndTrackingSetsTheHeading) {
   // Later IMU samples keep the aligned heading.
   s.t_ns = 2'001'000'000;
   p.push_sample(s, s.t_ns);
-  const glm::vec3 fwd2 = p.state().T_world_device.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  const glm::vec3 fwd2 = p.state().T_world_device.orientation * glm::vec3(1.0f, 0.0f, 0.0f);
   EXPECT_NEAR(glm::dot(fwd2, fwd), 1.0f, 1e-3f);
 
   p.set_connected(false);
