@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
                "  --fake[=SCENARIO]  fake devices speaking the real wire formats (scenarios: demo, tpose,\n"
                "                     idle, crouch, lean, step, walk, turn, reach, wave; default demo)",
                "propriod"};
-  std::string control_socket;
+  std::string control_socket, state_dir;
   std::string config_path, check_config_path, replay, record, record_format = "joints-csv", shm_name;
   double rate_hz = 0, seconds = 0, speed = 1.0;
   std::uint64_t seed = 0;
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Solver and publish rate in Hz (default 500)");
   app.add_option("--shm", shm_name, "Shared-memory segment name (default proprio)");
   app.add_option("--seconds", seconds, "Stop after this many seconds");
+  app.add_option("--state-dir", state_dir, "Where gyro biases are kept (default from the config file)");
   app.add_option("--control-socket", control_socket, "Unix socket for proprio status/calibrate/... (default from config)");
   app.add_option("--record", record, "Write every solved frame to this file");
   app.add_option("--record-format", record_format, "joints-csv (bvh_eval.py score)");
@@ -118,6 +119,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Per-device state is kept only where the operator said (a config file or --state-dir),
+  // so test and demo runs never write into /var/lib.
+  options.state_dir = !state_dir.empty() ? state_dir : (!config_path.empty() ? config.paths.state_dir : "");
   options.record_path = record;
   options.record_format = record_format;
 
@@ -175,6 +179,10 @@ int main(int argc, char** argv) {
   proprio::daemon::RuntimeHooks hooks;
   hooks.on_ready = [&] {
     notifier.ready();
+    if (runtime->biases_restored() > 0) {
+      std::fprintf(stderr, "propriod: restored the gyro bias of %zu devices from %s\n",
+                   runtime->biases_restored(), options.state_dir.c_str());
+    }
     std::fprintf(stderr, "propriod: publishing /dev/shm/%s at %.0f Hz from fake devices (%s)\n",
                  options.shm.name.c_str(), options.rate_hz,
                  options.replay_path.empty() ? options.scenario.c_str() : options.replay_path.c_str());

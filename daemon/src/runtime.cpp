@@ -1,6 +1,7 @@
 #include "proprio/daemon/runtime.hpp"
 
 #include <pthread.h>
+#include <unistd.h>
 #include <time.h>
 
 #include <array>
@@ -18,6 +19,7 @@
 #include "proprio/drivers/fake/bvh_motion.hpp"
 #include "proprio/drivers/fake/fake_rig.hpp"
 #include "proprio/drivers/fake/scenarios.hpp"
+#include "proprio/fusion/bias_store.hpp"
 #include "proprio/ik/body_solver.hpp"
 #include "proprio/ik/io/sparse_csv.hpp"
 
@@ -138,6 +140,9 @@ struct Runtime::Impl {
   std::FILE* record = nullptr;
   std::int64_t last_recorded_frame = -1;
   std::atomic<bool> threads_stop{false};
+  fusion::BiasStore biases;
+  std::string bias_path;
+  std::size_t biases_restored = 0;
   Mailbox<Runtime::Status> status;
   std::thread tracking_thread;
 
@@ -313,6 +318,20 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
     }
   }
 
+  if (!options.state_dir.empty()) {
+    m.bias_path = options.state_dir + "/gyro-bias.txt";
+    std::string bias_error;
+    if (::access(m.bias_path.c_str(), F_OK) == 0 && !m.biases.load(m.bias_path, &bias_error)) {
+      std::fprintf(stderr, "propriod: ignoring %s: %s\n", m.bias_path.c_str(), bias_error.c_str());
+    }
+    for (auto& d : m.devices) {
+      if (const auto entry = m.biases.find(d.identity.serial)) {
+        d.pipeline->restore_bias(entry->bias_radps, entry->sigma_radps);
+        ++m.biases_restored;
+      }
+    }
+  }
+
   m.writer = ShmWriter::create(options.shm, error);
   if (!m.writer) return nullptr;
   if (!options.record_path.empty()) {
@@ -338,6 +357,17 @@ Runtime::~Runtime() {
     if (d.thread.joinable()) d.thread.join();
   }
   if (impl_->tracking_thread.joinable()) impl_->tracking_thread.join();
+  if (!impl_->bias_path.empty()) {
+    // Keep what every device's filter learned for its next start.
+    for (auto& d : impl_->devices) {
+      const auto& f = d.pipeline->filter();
+      impl_->biases.put(d.identity.serial, {f.bias_radps(), f.bias_sigma_radps()});
+    }
+    std::string bias_error;
+    if (!impl_->biases.save(impl_->bias_path, &bias_error)) {
+      std::fprintf(stderr, "propriod: cannot keep the gyro biases: %s\n", bias_error.c_str());
+    }
+  }
   if (impl_->record) std::fclose(impl_->record);
   if (impl_->writer) impl_->writer->close();
 }
@@ -345,6 +375,8 @@ Runtime::~Runtime() {
 std::uint64_t Runtime::frames_published() const noexcept {
   return status().frames;
 }
+
+std::size_t Runtime::biases_restored() const noexcept { return impl_ ? impl_->biases_restored : 0; }
 
 Runtime::Status Runtime::status() const noexcept {
   Status s;

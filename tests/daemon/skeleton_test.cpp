@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -129,6 +131,38 @@ TEST(Skeleton, SecondDaemonOnTheSameNameIsRefused) {
   EXPECT_EQ(stop_daemon(first), 0);
   ::shm_unlink(("/" + shm + ".lock").c_str());
   proprio_shm_close(r);
+}
+
+}  // namespace
+
+namespace {
+
+// Gyro biases are kept per device serial in the state directory and restored at the next start.
+TEST(Skeleton, GyroBiasIsKeptPerSerialAcrossRestarts) {
+  char tmpl[] = "/tmp/proprio-state-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  const std::string shm = "proprio-skeleton-bias-" + std::to_string(::getpid());
+  const std::string cmd = std::string(PROPRIO_BIN_DIR) + "/propriod --fake=tpose --deterministic --seconds 3 --shm " +
+                          shm + " --state-dir " + dir + " --seed 3 2>" + dir + "/log";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::FILE* f = std::fopen((dir + "/gyro-bias.txt").c_str(), "r");
+  ASSERT_NE(f, nullptr) << "no gyro-bias.txt after a clean stop";
+  char buf[4096] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  const std::string text(buf, n);
+  EXPECT_NE(text.find("FAKE-HMD-3"), std::string::npos) << text;
+  EXPECT_NE(text.find("FAKE-RIGHT-3"), std::string::npos) << text;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  f = std::fopen((dir + "/log").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  const std::size_t m = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  EXPECT_NE(std::string(buf, m).find("restored the gyro bias of 3 devices"), std::string::npos)
+      << std::string(buf, m);
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ::shm_unlink(("/" + shm + ".lock").c_str());
 }
 
 }  // namespace

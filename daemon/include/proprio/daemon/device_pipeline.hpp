@@ -50,6 +50,10 @@ class DevicePipeline {
   void feed_tracking(const Pose& T_world_device, std::int64_t t_ns, std::int64_t source_frame) noexcept;
 
   void set_connected(bool connected) noexcept;
+  // The gyro bias learned in an earlier run (BiasStore, keyed by device serial).
+  void restore_bias(const glm::vec3& bias_radps, float sigma_radps) noexcept {
+    filter_.set_bias(bias_radps, sigma_radps);
+  }
   [[nodiscard]] const DeviceState& state() const noexcept { return state_; }
   [[nodiscard]] const fusion::ImuFilter& filter() const noexcept { return filter_; }
 

@@ -30,6 +30,10 @@ struct RuntimeOptions {
   double run_seconds = 0.0;       // stop after this long (0: until stopped)
   ShmWriterOptions shm{};
 
+  // Gyro biases per device serial are restored from and saved to <state_dir>/gyro-bias.txt
+  // (empty: not kept).
+  std::string state_dir;
+
   // Every solved frame, written in-process (nothing can be lost): "joints-csv" is the
   // format of bvh_eval.py score.
   std::string record_path;
@@ -52,6 +56,8 @@ class Runtime {
   int run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::string& error);
 
   [[nodiscard]] std::uint64_t frames_published() const noexcept;
+  // Devices whose gyro bias was restored from the state directory at start.
+  [[nodiscard]] std::size_t biases_restored() const noexcept;
 
   // A snapshot for the control socket, safe to take from any thread.
   struct Status {
