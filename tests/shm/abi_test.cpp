@@ -67,13 +67,8 @@ TEST(ShmAbi, MagicSpellsItsName) {
 
 TEST(ShmAbi, LiveSegmentHeaderDescribesItself) {
   proprio::test::SegmentName name;
-  std::string error;
-  proprio::daemon::ShmWriterOptions options;
-  options.name = name.str();
-  options.slot_count = 64;
-  auto writer = proprio::daemon::ShmWriter::create(options, error);
-  ASSERT_TRUE(writer) << error;
-  writer->go_live(proprio::test::now_ns());
+  auto writer = proprio::test::live_writer(name);
+  ASSERT_TRUE(writer);
 
   proprio_shm_reader* reader = nullptr;
   char err[256];

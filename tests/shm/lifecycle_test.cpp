@@ -22,14 +22,7 @@ using proprio::daemon::ShmWriterOptions;
 using proprio::test::SegmentName;
 
 std::unique_ptr<ShmWriter> make_writer(const SegmentName& name, std::uint32_t slots = 64) {
-  std::string error;
-  ShmWriterOptions options;
-  options.name = name.str();
-  options.slot_count = slots;
-  auto w = ShmWriter::create(options, error);
-  EXPECT_TRUE(w) << error;
-  if (w) w->go_live(proprio::test::now_ns());
-  return w;
+  return proprio::test::live_writer(name, slots);
 }
 
 bool segment_exists(const SegmentName& name) {

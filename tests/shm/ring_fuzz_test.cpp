@@ -79,13 +79,8 @@ int run_reader(const char* name, Mode mode, ReaderResult* out) {
 
 TEST(ShmRing, ReaderProcessesNeverAcceptATornFrameAndCountEveryLostOne) {
   proprio::test::SegmentName name;
-  std::string error;
-  proprio::daemon::ShmWriterOptions options;
-  options.name = name.str();
-  options.slot_count = 64;
-  auto writer = proprio::daemon::ShmWriter::create(options, error);
-  ASSERT_TRUE(writer) << error;
-  writer->go_live(proprio::test::now_ns());
+  auto writer = proprio::test::live_writer(name);
+  ASSERT_TRUE(writer);
 
   const std::vector<Mode> modes = {Mode::latest, Mode::latest, Mode::next, Mode::next_lagging};
   auto* results = static_cast<ReaderResult*>(::mmap(nullptr, sizeof(ReaderResult) * modes.size(),
@@ -131,13 +126,8 @@ TEST(ShmRing, ReaderProcessesNeverAcceptATornFrameAndCountEveryLostOne) {
 
 TEST(ShmRing, ReadNextDeliversEveryFrameInOrderWhenTheReaderKeepsUp) {
   proprio::test::SegmentName name;
-  std::string error;
-  proprio::daemon::ShmWriterOptions options;
-  options.name = name.str();
-  options.slot_count = 64;
-  auto writer = proprio::daemon::ShmWriter::create(options, error);
-  ASSERT_TRUE(writer) << error;
-  writer->go_live(proprio::test::now_ns());
+  auto writer = proprio::test::live_writer(name);
+  ASSERT_TRUE(writer);
   proprio_shm_reader* r = nullptr;
   ASSERT_EQ(proprio_shm_open(name.c_str(), &r, nullptr, 0), PROPRIO_SHM_OK);
   proprio_shm_frame frame{};

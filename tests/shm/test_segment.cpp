@@ -8,6 +8,8 @@
 #include <cstring>
 #include <ctime>
 
+#include <gtest/gtest.h>
+
 namespace proprio::test {
 
 namespace {
@@ -76,6 +78,17 @@ std::int64_t now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::unique_ptr<daemon::ShmWriter> live_writer(const SegmentName& name, std::uint32_t slots) {
+  std::string error;
+  daemon::ShmWriterOptions options;
+  options.name = name.str();
+  options.slot_count = slots;
+  auto w = daemon::ShmWriter::create(options, error);
+  EXPECT_TRUE(w) << error;
+  if (w) w->go_live(now_ns());
+  return w;
 }
 
 }  // namespace proprio::test

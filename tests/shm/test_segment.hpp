@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "proprio/daemon/shm_writer.hpp"
 #include "proprio/shm.h"
 
 namespace proprio::test {
@@ -37,5 +39,8 @@ pid_t spawn(const std::function<int()>& fn);
 int wait_child(pid_t pid);
 
 [[nodiscard]] std::int64_t now_ns();
+
+// A writer on `name` that is already LIVE; nullptr (with a test failure) when it cannot start.
+std::unique_ptr<daemon::ShmWriter> live_writer(const SegmentName& name, std::uint32_t slots = 64);
 
 }  // namespace proprio::test
