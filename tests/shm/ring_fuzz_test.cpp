@@ -172,7 +172,13 @@ TEST(ShmRing, ReaderMappingIsReadOnly) {
     *reinterpret_cast<volatile std::uint32_t*>(&h->state) = 0;  // must fault
     return 0;
   });
-  EXPECT_EQ(proprio::test::wait_child(pid), 128 + SIGSEGV);
+  // The store faults: the child dies of SIGSEGV (or, under ASan, exits reporting it).
+  const int rc = proprio::test::wait_child(pid);
+  EXPECT_NE(rc, 0) << "a reader could write into the segment";
+  proprio_shm_reader* r = nullptr;
+  ASSERT_EQ(proprio_shm_open(name.c_str(), &r, nullptr, 0), PROPRIO_SHM_OK);
+  EXPECT_EQ(proprio_shm_header_of(r)->state, PROPRIO_SHM_STATE_STARTING) << "the write landed";
+  proprio_shm_close(r);
 }
 
 }  // namespace
