@@ -447,7 +447,14 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::
   if (hooks.on_ready) hooks.on_ready();
   std::int64_t next = start_ns;
   std::int64_t next_hook = start_ns;
-  while (!stop.load(std::memory_order_relaxed)) {
+  // A replayed clip ends; keep publishing its last pose briefly, then stop like a finished file.
+  const fake::MotionSource& motion = m.rig->motion();
+  const double speed = m.options.speed > 0 ? m.options.speed : 1.0;
+  const std::int64_t motion_end_ns =
+      motion.loops() ? INT64_MAX
+                     : start_ns + static_cast<std::int64_t>(static_cast<double>(motion.duration_ns()) / speed) +
+                           500 * kNsPerMs;
+  while (!stop.load(std::memory_order_relaxed) && next < motion_end_ns) {
     next += period_ns;
     const std::int64_t now = monotonic_now_ns();
     if (next < now - 10 * period_ns) next = now;  // fell far behind (suspend, debugger): skip
