@@ -134,11 +134,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "propriod: %s\n", error.c_str());
     return 1;
   }
+  proprio::daemon::Notifier notifier;
   std::thread watcher([&] {
     while (!stop.load()) {
       const auto ev = signals.wait(100);
       if (ev == proprio::daemon::SignalEvent::stop) stop = true;
-      // SIGHUP (reload) keeps the ring; the configuration reload lands with the service work.
+      if (ev != proprio::daemon::SignalEvent::reload) continue;
+      // SIGHUP: check the file again and keep the ring either way. A bad file changes
+      // nothing; settings that shape the pipeline (devices, rate, shm) apply at the next start.
+      if (config_path.empty()) {
+        std::fprintf(stderr, "propriod: SIGHUP: no --config file to reload\n");
+        continue;
+      }
+      notifier.reloading();
+      auto reloaded = proprio::daemon::load_config(config_path);
+      if (!reloaded.ok()) {
+        for (const auto& e : reloaded.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
+        std::fprintf(stderr, "propriod: SIGHUP: %s has errors; keeping the running configuration\n",
+                     config_path.c_str());
+      } else {
+        std::fprintf(stderr, "propriod: SIGHUP: %s reloaded; the ring stays; device, rate and shm "
+                     "changes apply at the next start\n", config_path.c_str());
+      }
+      notifier.ready();
     }
   });
 
@@ -174,7 +192,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  proprio::daemon::Notifier notifier;
   proprio::daemon::WatchdogPinger watchdog;
   proprio::daemon::RuntimeHooks hooks;
   hooks.on_ready = [&] {

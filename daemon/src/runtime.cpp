@@ -1,6 +1,7 @@
 #include "proprio/daemon/runtime.hpp"
 
 #include <pthread.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <time.h>
 
@@ -319,6 +320,11 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
   }
 
   if (!options.state_dir.empty()) {
+    // systemd's StateDirectory= creates it for the service; by hand, create the last level.
+    if (::mkdir(options.state_dir.c_str(), 0755) != 0 && errno != EEXIST) {
+      std::fprintf(stderr, "propriod: cannot create state directory %s: %s (gyro biases not kept)\n",
+                   options.state_dir.c_str(), std::strerror(errno));
+    }
     m.bias_path = options.state_dir + "/gyro-bias.txt";
     std::string bias_error;
     if (::access(m.bias_path.c_str(), F_OK) == 0 && !m.biases.load(m.bias_path, &bias_error)) {

@@ -166,3 +166,71 @@ TEST(Skeleton, GyroBiasIsKeptPerSerialAcrossRestarts) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return {};
+  std::string text;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+// SIGHUP re-reads the configuration and keeps the ring (same generation, frames continue);
+// a broken file is reported and changes nothing.
+TEST(Skeleton, SighupReloadsTheConfigAndKeepsTheRing) {
+  char tmpl[] = "/tmp/proprio-hup-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  const std::string shm = "proprio-skeleton-hup-" + std::to_string(::getpid());
+  const std::string cfg = dir + "/propriod.toml";
+  const std::string good = "[fake]\nenabled = true\nscenario = \"idle\"\n\n[shm]\nname = \"" + shm +
+                           "\"\n\n[paths]\nstate_dir = \"" + dir + "/state\"\n";
+  write_file(cfg, good);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open((dir + "/log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
+    ::execl(bin.c_str(), bin.c_str(), "--config", cfg.c_str(), "--control-socket", (dir + "/ctl").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  proprio_shm_reader* r = wait_open(shm, 20.0);
+  ASSERT_NE(r, nullptr) << read_file(dir + "/log");
+  proprio_shm_frame f0{}, f1{};
+  ASSERT_TRUE(wait_frame(r, f0, 20.0));
+  const std::uint64_t generation = proprio_shm_generation(r);
+
+  ::kill(pid, SIGHUP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  write_file(cfg, good + "[solver]\nrate_hz = \"fast\"\n");
+  ::kill(pid, SIGHUP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+
+  ASSERT_EQ(proprio_shm_read_latest(r, &f1), PROPRIO_SHM_OK);
+  EXPECT_GT(f1.frame_number, f0.frame_number);
+  EXPECT_EQ(proprio_shm_generation(r), generation) << "a reload must not restart the writer";
+  EXPECT_EQ(proprio_shm_check_writer(r, 0, 0), PROPRIO_SHM_OK);
+  EXPECT_EQ(stop_daemon(pid), 0);
+  const std::string log = read_file(dir + "/log");
+  EXPECT_NE(log.find("reloaded; the ring stays"), std::string::npos) << log;
+  EXPECT_NE(log.find("must be an integer"), std::string::npos) << log;
+  EXPECT_NE(log.find("keeping the running configuration"), std::string::npos) << log;
+  proprio_shm_close(r);
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ::shm_unlink(("/" + shm + ".lock").c_str());
+}
+
+}  // namespace
