@@ -21,6 +21,12 @@ namespace {
 
 std::string bench_name(const char* what) { return std::string("proprio-bench-") + what + "-" + std::to_string(::getpid()); }
 
+// The writer keeps its lock file by design (docs/shm.md); a benchmark tidies it away.
+struct LockFileCleanup {
+  std::string name;
+  ~LockFileCleanup() { ::shm_unlink(("/" + name + ".lock").c_str()); }
+};
+
 std::unique_ptr<proprio::daemon::ShmWriter> make_writer(const std::string& name) {
   std::string error;
   proprio::daemon::ShmWriterOptions o;
@@ -32,6 +38,7 @@ std::unique_ptr<proprio::daemon::ShmWriter> make_writer(const std::string& name)
 
 void BM_ShmPublish(benchmark::State& state) {
   const std::string name = bench_name("publish");
+  const LockFileCleanup cleanup{name};
   auto writer = make_writer(name);
   if (!writer) {
     state.SkipWithError("cannot create the segment");
@@ -49,6 +56,7 @@ BENCHMARK(BM_ShmPublish);
 
 void BM_ShmReadLatest(benchmark::State& state) {
   const std::string name = bench_name("read");
+  const LockFileCleanup cleanup{name};
   auto writer = make_writer(name);
   proprio_shm_frame frame{};
   writer->publish(frame);
@@ -71,6 +79,7 @@ BENCHMARK(BM_ShmReadLatest);
 // p50/p99 of publish -> consistent copy, in ns, as counters.
 void BM_ShmCrossProcessLatency(benchmark::State& state) {
   const std::string name = bench_name("latency");
+  const LockFileCleanup cleanup{name};
   auto writer = make_writer(name);
   constexpr std::size_t kMax = 20000;
   auto* shared = static_cast<std::int64_t*>(::mmap(nullptr, sizeof(std::int64_t) * (kMax + 2),

@@ -204,18 +204,14 @@ int main(int argc, char** argv) {
                  options.shm.name.c_str(), options.rate_hz,
                  options.replay_path.empty() ? options.scenario.c_str() : options.replay_path.c_str());
   };
-  hooks.on_tick = [&](std::uint64_t frames) {
-    watchdog.tick(proprio::monotonic_now_ns());
-    (void)frames;
-  };
-  const int rc = runtime->run(stop, hooks, error);
+  hooks.on_tick = [&] { watchdog.tick(proprio::monotonic_now_ns()); };
+  const int rc = runtime->run(stop, hooks);
   notifier.stopping();
   control.stop();
   stop = true;
   watcher.join();
   const std::uint64_t frames = runtime->frames_published();
   runtime.reset();  // closes the ring: CLOSED, then removed
-  if (rc != 0) std::fprintf(stderr, "propriod: %s\n", error.c_str());
   std::fprintf(stderr, "propriod: stopped after %llu frames\n", static_cast<unsigned long long>(frames));
   return rc;
 }

@@ -202,7 +202,6 @@ struct Runtime::Impl {
     if (!in.right_hand.valid || in.right_hand.position_inferred) fi.frame_flags |= PROPRIO_SHM_FRAME_RIGHT_DEGRADED;
     fi.source_frame = source_frame;
     build_frame(fi, frame);
-    frame.publish_time_ns = monotonic_now_ns();
     writer->publish(frame);
     writer->heartbeat(publish_ns);
     Runtime::Status st;
@@ -390,7 +389,7 @@ Runtime::Status Runtime::status() const noexcept {
   return s;
 }
 
-int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::string& error) {
+int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
   Impl& m = *impl_;
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / m.options.rate_hz);
   const std::int64_t start_ns = monotonic_now_ns();
@@ -442,7 +441,7 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::
       } else {
         next_regular += period_ns;
       }
-      if (hooks.on_tick && (tick % 50) == 0) hooks.on_tick(m.writer->frames_published());
+      if (hooks.on_tick && (tick % 50) == 0) hooks.on_tick();
     }
     return 0;
   }
@@ -474,10 +473,9 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::
     }
     if (t >= next_hook) {
       next_hook = t + 100 * kNsPerMs;
-      if (hooks.on_tick) hooks.on_tick(m.writer->frames_published());
+      if (hooks.on_tick) hooks.on_tick();
     }
   }
-  (void)error;
   return 0;
 }
 

@@ -43,7 +43,7 @@ struct RuntimeOptions {
 // Periodic callbacks from the solver loop (watchdog pings, status lines).
 struct RuntimeHooks {
   std::function<void()> on_ready;                       // ring live, devices open
-  std::function<void(std::uint64_t frames)> on_tick;    // ~10 Hz
+  std::function<void()> on_tick;                        // ~10 Hz
 };
 
 class Runtime {
@@ -52,8 +52,8 @@ class Runtime {
   ~Runtime();
 
   // Runs until `stop` becomes true, run_seconds elapse, or (deterministic) the motion ends.
-  // Returns 0 on a clean stop, non-zero (with `error`) on failure.
-  int run(const std::atomic<bool>& stop, const RuntimeHooks& hooks, std::string& error);
+  // Device failures do not end it (they show as flags in the ring); returns 0.
+  int run(const std::atomic<bool>& stop, const RuntimeHooks& hooks);
 
   [[nodiscard]] std::uint64_t frames_published() const noexcept;
   // Devices whose gyro bias was restored from the state directory at start.
