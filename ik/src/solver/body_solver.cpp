@@ -138,6 +138,9 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   pi.right_hand_body_m = to_body(wrist[1]);
   pi.hands_valid = hand_ok[0] && hand_ok[1];
   pi.standing_head_height_m = b.head_joint_height_m;
+  pi.head_world_m = head;
+  pi.heading_rad = heading;
+  pi.head_world_valid = true;
   classifier_.Run(pi, posture_);
 
   // How upright the trunk must be for this neck height (1: standing/walking, 0: bent ~35

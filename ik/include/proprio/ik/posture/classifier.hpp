@@ -29,6 +29,11 @@ struct PostureInput {
   glm::vec3 right_hand_body_m{0.0f};
   bool hands_valid = false;
   float standing_head_height_m = 1.6f;  // calibrated head height when standing upright
+  // The head in the world frame (+Y up) and the pelvis heading, for cues that must not move
+  // with the body-frame origin (which follows the feet): head velocity, travel direction.
+  glm::vec3 head_world_m{0.0f};
+  float heading_rad = 0.0f;  // pelvis heading about +Y (0: facing -Z)
+  bool head_world_valid = false;
 };
 
 struct PostureOutput {
