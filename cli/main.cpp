@@ -45,7 +45,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const auto& c : proprio::cli::commands()) {
-    if (c.name == name) return c.run(argc - 1, argv + 1);
+    if (c.name == name) {
+      // CLI11 reports a bad option with its own codes (100+); scripts expect 2 for usage errors.
+      const int rc = c.run(argc - 1, argv + 1);
+      return rc >= 100 ? 2 : rc;
+    }
   }
   std::fprintf(stderr, "proprio: unknown command '%s'\n", argv[1]);
   usage(stderr);

@@ -77,7 +77,7 @@ TEST_F(CliTest, CalibrateSendsKindAndDeviceAndReportsRefusal) {
   }
   EXPECT_EQ(proprio("calibrate", out), 1) << out;  // tpose by default, refused by this stand-in
   EXPECT_NE(out.find("proprio: propriod refused 'calibrate': stand in a T-pose first"), std::string::npos) << out;
-  EXPECT_NE(proprio("calibrate sideways", out), 0);  // not a kind: usage error from CLI11
+  EXPECT_EQ(proprio("calibrate sideways", out), 2) << out;  // not a kind: a usage error
 }
 
 TEST_F(CliTest, ProfileSetSendsTheName) {
