@@ -31,30 +31,11 @@ void fill_input(const std::uint8_t* c, InputState& in) noexcept {
 
 }  // namespace
 
-Ds4Parser::Ds4Parser(SonyBus bus) noexcept : Ds4Parser(bus, ds_fallback_calibration()) {
-  has_device_calibration_ = false;
-}
+Ds4Parser::Ds4Parser(SonyBus bus) noexcept
+    : DsParserBase(bus, nullptr, {ds4::kTimestampBits, ds4::kTickPeriod, ds4::kCounterBits}) {}
 
 Ds4Parser::Ds4Parser(SonyBus bus, const DsImuCalibration& calibration) noexcept
-    : bus_(bus), calibration_(calibration), scale_(ds_si_scale(calibration)), has_device_calibration_(true) {}
-
-void Ds4Parser::set_calibration(const DsImuCalibration& calibration) noexcept {
-  calibration_ = calibration;
-  scale_ = ds_si_scale(calibration);
-  has_device_calibration_ = true;
-}
-
-void Ds4Parser::reset() noexcept {
-  clock_.reset();
-  counter_.reset();
-  newest_ticks_ = 0;
-  stats_ = ParseStats{};
-}
-
-ParseError Ds4Parser::reject(ParseError e) noexcept {
-  ++stats_.rejected;
-  return e;
-}
+    : DsParserBase(bus, &calibration, {ds4::kTimestampBits, ds4::kTickPeriod, ds4::kCounterBits}) {}
 
 ParseError Ds4Parser::parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept {
   out.count = 0;
@@ -62,15 +43,8 @@ ParseError Ds4Parser::parse(std::span<const std::uint8_t> report, ParsedReport& 
   if (report.empty()) return reject(ParseError::too_short);
   const std::uint8_t id = report[0];
 
-  if (bus_ == SonyBus::usb) {
-    if (id == kDs4CalibrationUsbId) {
-      DsCalibrationFields fields;
-      const ParseError e = decode_ds_calibration_fields(report, CalibrationReportKind::ds4_usb, fields);
-      if (e != ParseError::none) return reject(e);
-      set_calibration(ds_calibration_from_fields(fields));
-      ++stats_.reports;
-      return ParseError::none;
-    }
+  if (bus() == SonyBus::usb) {
+    if (id == kDs4CalibrationUsbId) return accept_calibration(report, CalibrationReportKind::ds4_usb);
     if (id != ds4::kUsbReportId) return reject(ParseError::wrong_report_id);
     if (report.size() < ds4::kUsbReportSize) return reject(ParseError::too_short);
     if (report.size() > ds4::kUsbReportSize) return reject(ParseError::too_long);
@@ -78,14 +52,7 @@ ParseError Ds4Parser::parse(std::span<const std::uint8_t> report, ParsedReport& 
   }
 
   // Bluetooth.
-  if (id == kDs4CalibrationBtId) {
-    DsCalibrationFields fields;
-    const ParseError e = decode_ds_calibration_fields(report, CalibrationReportKind::ds4_bt, fields);
-    if (e != ParseError::none) return reject(e);
-    set_calibration(ds_calibration_from_fields(fields));
-    ++stats_.reports;
-    return ParseError::none;
-  }
+  if (id == kDs4CalibrationBtId) return accept_calibration(report, CalibrationReportKind::ds4_bt);
   if (id == ds4::kBtMinimalReportId) {
     // Sticks, buttons and triggers at the same offsets as the common block; no IMU data.
     if (report.size() < ds4::kBtMinimalReportSize) return reject(ParseError::too_short);
@@ -107,25 +74,8 @@ ParseError Ds4Parser::parse_imu_report(std::span<const std::uint8_t> report, std
   fill_input(c, out.input);
   out.input.battery = ds4_battery(c[ds4::kStatus]);
 
-  const SeqStep step = counter_.accept(c[ds4::kButtons + 2] >> 2);
-  if (step.is_new) stats_.lost += step.lost;
-
-  const std::uint16_t raw_ticks = le_u16(c + ds4::kTimestamp);
-  const std::int64_t ticks = clock_.peek_ticks(raw_ticks);
-  const bool is_new = !clock_.started() || ticks > newest_ticks_;
-  ++stats_.reports;
-  if (!is_new) {
-    ++stats_.duplicates;  // the IMU did not produce a new sample since the last report
-    return ParseError::none;
-  }
-  newest_ticks_ = clock_.update_ticks(raw_ticks);
-  ImuSample& s = out.samples[0];
-  s.t_ns = ticks_to_ns(newest_ticks_, ds4::kTickPeriod);
-  s.seq = static_cast<std::uint64_t>(step.seq);
-  sony_detail::ds_imu_to_si(c + ds4::kGyro, c + ds4::kAccel, scale_, s);
-  out.count = 1;
-  ++stats_.samples;
-  return ParseError::none;
+  // buttons[2] bits 2..7 count reports.
+  return emit_sample(c[ds4::kButtons + 2] >> 2, le_u16(c + ds4::kTimestamp), c + ds4::kGyro, c + ds4::kAccel, out);
 }
 
 }  // namespace proprio::drivers::sony

@@ -21,30 +21,11 @@ float dualsense_battery(std::uint8_t status) noexcept {
 
 }  // namespace
 
-DualSenseParser::DualSenseParser(SonyBus bus) noexcept : DualSenseParser(bus, ds_fallback_calibration()) {
-  has_device_calibration_ = false;
-}
+DualSenseParser::DualSenseParser(SonyBus bus) noexcept
+    : DsParserBase(bus, nullptr, {dualsense::kTimestampBits, dualsense::kTickPeriod, dualsense::kSeqBits}) {}
 
 DualSenseParser::DualSenseParser(SonyBus bus, const DsImuCalibration& calibration) noexcept
-    : bus_(bus), calibration_(calibration), scale_(ds_si_scale(calibration)), has_device_calibration_(true) {}
-
-void DualSenseParser::set_calibration(const DsImuCalibration& calibration) noexcept {
-  calibration_ = calibration;
-  scale_ = ds_si_scale(calibration);
-  has_device_calibration_ = true;
-}
-
-void DualSenseParser::reset() noexcept {
-  clock_.reset();
-  newest_ticks_ = 0;
-  seq_.reset();
-  stats_ = ParseStats{};
-}
-
-ParseError DualSenseParser::reject(ParseError e) noexcept {
-  ++stats_.rejected;
-  return e;
-}
+    : DsParserBase(bus, &calibration, {dualsense::kTimestampBits, dualsense::kTickPeriod, dualsense::kSeqBits}) {}
 
 ParseError DualSenseParser::parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept {
   out.count = 0;
@@ -53,15 +34,10 @@ ParseError DualSenseParser::parse(std::span<const std::uint8_t> report, ParsedRe
   const std::uint8_t id = report[0];
 
   if (id == kDualSenseCalibrationId) {
-    const auto kind = bus_ == SonyBus::usb ? CalibrationReportKind::dualsense_usb : CalibrationReportKind::dualsense_bt;
-    DsCalibrationFields fields;
-    const ParseError e = decode_ds_calibration_fields(report, kind, fields);
-    if (e != ParseError::none) return reject(e);
-    set_calibration(ds_calibration_from_fields(fields));
-    ++stats_.reports;
-    return ParseError::none;
+    return accept_calibration(report, bus() == SonyBus::usb ? CalibrationReportKind::dualsense_usb
+                                                            : CalibrationReportKind::dualsense_bt);
   }
-  if (bus_ == SonyBus::usb) {
+  if (bus() == SonyBus::usb) {
     if (id != dualsense::kUsbReportId) return reject(ParseError::wrong_report_id);
     if (report.size() < dualsense::kUsbReportSize) return reject(ParseError::too_short);
     if (report.size() > dualsense::kUsbReportSize) return reject(ParseError::too_long);
@@ -96,25 +72,8 @@ ParseError DualSenseParser::parse_imu_report(std::span<const std::uint8_t> repor
   in.battery = dualsense_battery(c[dualsense::kStatus]);
   in.valid = true;
 
-  const SeqStep step = seq_.accept(c[dualsense::kSeq]);
-  if (step.is_new) stats_.lost += step.lost;
-
-  const std::uint32_t raw_ticks = le_u32(c + dualsense::kTimestamp);
-  const std::int64_t ticks = clock_.peek_ticks(raw_ticks);
-  const bool is_new = !clock_.started() || ticks > newest_ticks_;
-  ++stats_.reports;
-  if (!is_new) {
-    ++stats_.duplicates;
-    return ParseError::none;
-  }
-  newest_ticks_ = clock_.update_ticks(raw_ticks);
-  ImuSample& s = out.samples[0];
-  s.t_ns = ticks_to_ns(newest_ticks_, dualsense::kTickPeriod);
-  s.seq = static_cast<std::uint64_t>(step.seq);
-  sony_detail::ds_imu_to_si(c + dualsense::kGyro, c + dualsense::kAccel, scale_, s);
-  out.count = 1;
-  ++stats_.samples;
-  return ParseError::none;
+  return emit_sample(c[dualsense::kSeq], le_u32(c + dualsense::kTimestamp), c + dualsense::kGyro,
+                     c + dualsense::kAccel, out);
 }
 
 }  // namespace proprio::drivers::sony

@@ -14,10 +14,7 @@
 #include <cstdint>
 #include <span>
 
-#include "proprio/drivers/parser.hpp"
-#include "proprio/drivers/sony/ds_calibration.hpp"
-#include "proprio/drivers/sony/sony_bus.hpp"
-#include "proprio/drivers/unwrap.hpp"
+#include "proprio/drivers/sony/ds_parser_base.hpp"
 
 namespace proprio::drivers::sony {
 
@@ -54,7 +51,7 @@ inline constexpr unsigned kCounterBits = 6;
 //   PS bit 16, touchpad click bit 17; DS4 bits 18..23 are the report counter, cleared here).
 //   axes: 0/1 left stick x/y, 2 R2, 3 L2, 4/5 right stick x/y; sticks -1..1 (y down positive,
 //   as HID reports it), triggers 0..1.
-class Ds4Parser final : public ImuParser {
+class Ds4Parser final : public DsParserBase {
  public:
   // Calibration: the DS4 reads feature 0x02 (USB) / 0x05 (BT) at start-up; until one is
   // given (here, or as a report through parse()), the kernel's fallback scale is used.
@@ -62,26 +59,10 @@ class Ds4Parser final : public ImuParser {
   Ds4Parser(SonyBus bus, const DsImuCalibration& calibration) noexcept;
 
   ParseError parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept override;
-  void reset() noexcept override;
-  [[nodiscard]] const ParseStats& stats() const noexcept override { return stats_; }
-
-  void set_calibration(const DsImuCalibration& calibration) noexcept;
-  [[nodiscard]] const DsImuCalibration& calibration() const noexcept { return calibration_; }
-  [[nodiscard]] bool has_device_calibration() const noexcept { return has_device_calibration_; }
 
  private:
   ParseError parse_imu_report(std::span<const std::uint8_t> report, std::size_t common,
                               ParsedReport& out) noexcept;
-  ParseError reject(ParseError e) noexcept;
-
-  SonyBus bus_;
-  DsImuCalibration calibration_;
-  DsSiScale scale_;
-  bool has_device_calibration_ = false;
-  TickUnwrapper clock_{ds4::kTimestampBits, ds4::kTickPeriod};
-  std::int64_t newest_ticks_ = 0;
-  SequenceTracker counter_{ds4::kCounterBits};
-  ParseStats stats_{};
 };
 
 }  // namespace proprio::drivers::sony

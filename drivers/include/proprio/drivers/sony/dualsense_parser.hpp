@@ -13,10 +13,7 @@
 #include <cstdint>
 #include <span>
 
-#include "proprio/drivers/parser.hpp"
-#include "proprio/drivers/sony/ds_calibration.hpp"
-#include "proprio/drivers/sony/sony_bus.hpp"
-#include "proprio/drivers/unwrap.hpp"
+#include "proprio/drivers/sony/ds_parser_base.hpp"
 
 namespace proprio::drivers::sony {
 
@@ -47,32 +44,16 @@ inline constexpr unsigned kSeqBits = 8;
 
 // InputState: as Ds4Parser's (buttons[0..2] packed into bits 0..23 with buttons[2] bit 2 =
 // mic mute; axes 0/1 left stick, 2 R2, 3 L2, 4/5 right stick); battery from the status byte.
-class DualSenseParser final : public ImuParser {
+class DualSenseParser final : public DsParserBase {
  public:
   explicit DualSenseParser(SonyBus bus) noexcept;
   DualSenseParser(SonyBus bus, const DsImuCalibration& calibration) noexcept;
 
   ParseError parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept override;
-  void reset() noexcept override;
-  [[nodiscard]] const ParseStats& stats() const noexcept override { return stats_; }
-
-  void set_calibration(const DsImuCalibration& calibration) noexcept;
-  [[nodiscard]] const DsImuCalibration& calibration() const noexcept { return calibration_; }
-  [[nodiscard]] bool has_device_calibration() const noexcept { return has_device_calibration_; }
 
  private:
   ParseError parse_imu_report(std::span<const std::uint8_t> report, std::size_t common,
                               ParsedReport& out) noexcept;
-  ParseError reject(ParseError e) noexcept;
-
-  SonyBus bus_;
-  DsImuCalibration calibration_;
-  DsSiScale scale_;
-  bool has_device_calibration_ = false;
-  TickUnwrapper clock_{dualsense::kTimestampBits, dualsense::kTickPeriod};
-  std::int64_t newest_ticks_ = 0;
-  SequenceTracker seq_{dualsense::kSeqBits};
-  ParseStats stats_{};
 };
 
 }  // namespace proprio::drivers::sony
