@@ -105,8 +105,8 @@ TEST(PostureClips, ImprovedBeatsBothPaperReadingsOnTheSharedMocap) {
   const double improved = static_cast<double>(t.correct[2]) / n;
   std::printf("posture accuracy, frame-weighted over %ld frames: exact %.3f sensible %.3f "
               "improved %.3f\n", t.frames, exact, sensible, improved);
-  // Floors a little under the values in docs/posture.md (42.2 / 75.5 / 84.6 %).
-  EXPECT_GT(improved, 0.82);
+  // Floors a little under the values in docs/posture.md (42.2 / 75.5 / 90.2 %).
+  EXPECT_GT(improved, 0.895);
   EXPECT_GT(sensible, 0.72);
   EXPECT_LT(exact, sensible);
   EXPECT_LT(sensible, improved);
@@ -115,9 +115,11 @@ TEST(PostureClips, ImprovedBeatsBothPaperReadingsOnTheSharedMocap) {
                            "dataset-2_raise-up-both-hands_normal_070"}) {
     EXPECT_GT(t.per_clip[2].at(clip), 0.95) << clip;
   }
+  // The walks: the world head velocity (warmed up at the first frames) sees them at once.
   for (const char* clip : {"dataset-2_walk_normal_001", "dataset-1_walk-back_tired_001",
-                           "dataset-1_walk-left_normal_001", "cmu_007_01"}) {
-    EXPECT_GT(t.per_clip[2].at(clip), 0.88) << clip;
+                           "dataset-1_walk-left_normal_001", "dataset-2_walk-turn-left_normal_001",
+                           "cmu_007_01"}) {
+    EXPECT_GT(t.per_clip[2].at(clip), 0.92) << clip;
   }
 }
 

@@ -37,7 +37,7 @@ TEST(ImprovedCues, ThresholdsInUnitsOfHeight) {
   c.lowest_hand_frac = 0.3f;  // ... and a crouch when a hand is near the floor
   EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::crouch);
   c = {};
-  c.height_frac = 0.91f;  // slightly low, looking ahead: stand; looking down: lean
+  c.height_frac = 0.935f;  // slightly low, looking ahead: stand; looking down: lean
   EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::stand);
   c.pitch_rad = -0.8f;
   EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::lean);
@@ -95,8 +95,15 @@ TEST(Improved, NoChatterAtTheCrouchThreshold) {
   PostureClassifier c(PostureMode::improved);
   std::int64_t f = 0;
   EXPECT_EQ(Feed(c, f, {0, 0.6f * kH, 0}, 30), Posture::crouch);
-  // Oscillate +-0.8 band around the threshold: stays crouch every frame.
+  // Rise slowly (4 s) to just under the threshold, then oscillate +-0.8 band around it
+  // every frame: it stays crouch every frame.
   PostureOutput out;
+  const float top = p.crouch_height_frac - 0.8f * p.band_frac;
+  for (int i = 1; i <= 240; ++i) {
+    const float v = 0.6f + (top - 0.6f) * static_cast<float>(i) / 240.0f;
+    ASSERT_TRUE(c.Run(Input(f++, {0, v * kH, 0}), out));
+    ASSERT_EQ(out.state, Posture::crouch) << i;
+  }
   for (int i = 0; i < 120; ++i) {
     const float v = p.crouch_height_frac + (i % 2 ? 0.8f : -0.8f) * p.band_frac;
     ASSERT_TRUE(c.Run(Input(f++, {0, v * kH, 0}), out));
@@ -118,23 +125,9 @@ TEST(Improved, WalkingIsAStepAndStoppingEndsIt) {
   EXPECT_EQ(out.state, Posture::step);
   EXPECT_GE(first_step, 1);
   EXPECT_LE(first_step, 15);  // within a quarter second
-  // Still but far ahead of the (old) support centre: still a step, until the frame's owner
-  // re-plants the support under the body; then it is stand again.
-  EXPECT_EQ(Feed(c, f, head, 30), Posture::step);
-  EXPECT_EQ(Feed(c, f, {0, kH, 0}, 30), Posture::stand);
-}
-
-TEST(ImprovedCues, UprightHeadAwayFromTheFeetIsAStepADroppedOneIsNot) {
-  const pp::ImprovedParams p;
-  float m = 0.0f;
-  pp::ImprovedCues c;
-  c.offset_frac = p.step_offset_frac + 0.05f;
-  EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::step);
-  c.height_frac = 0.85f;  // the head went forward *and* down: bending, not stepping
-  EXPECT_NE(pp::ClassifyCues(p, c, Posture::stand, m), Posture::step);
-  c = {};
-  c.offset_frac = p.step_offset_frac - 0.05f;
-  EXPECT_EQ(pp::ClassifyCues(p, c, Posture::stand, m), Posture::stand);
+  // Standing still where the walk ended: stand again within half a second (the speed
+  // filter decays, then the step exit hold), wherever the body-frame origin is.
+  EXPECT_EQ(Feed(c, f, head, 30), Posture::stand);
 }
 
 TEST(Improved, ConfidenceIsLowNearAThresholdAndHighFarFromIt) {
@@ -142,9 +135,12 @@ TEST(Improved, ConfidenceIsLowNearAThresholdAndHighFarFromIt) {
   PostureClassifier deep(PostureMode::improved), edge(PostureMode::improved);
   std::int64_t f1 = 0, f2 = 0;
   PostureOutput a, b;
-  for (int i = 0; i < 60; ++i) {
-    // `edge` crouches deep, then rises to just inside the band that keeps it crouched.
-    const float edge_v = i < 30 ? 0.5f : p.crouch_height_frac + 0.5f * p.band_frac;
+  const float edge_top = p.crouch_height_frac + 0.5f * p.band_frac;
+  for (int i = 0; i < 660; ++i) {
+    // `edge` crouches deep, then rises slowly (10 s, so that the look-ahead along the rise
+    // stays inside the band) to just inside the band that keeps it crouched, and stays 1 s.
+    const float edge_v = i < 600 ? 0.5f + (edge_top - 0.5f) * static_cast<float>(i) / 600.0f
+                                 : edge_top;
     ASSERT_TRUE(deep.Run(Input(f1++, {0, 0.5f * kH, 0}), a));
     ASSERT_TRUE(edge.Run(Input(f2++, {0, edge_v * kH, 0}), b));
   }

@@ -32,6 +32,9 @@ bool PostureClassifier::Validate(const PostureInput& in) const noexcept {
   if (in.hands_valid && (!Finite(in.left_hand_body_m) || !Finite(in.right_hand_body_m))) {
     return false;
   }
+  if (in.head_world_valid && (!Finite(in.head_world_m) || !std::isfinite(in.heading_rad))) {
+    return false;
+  }
   const float h_m = in.standing_head_height_m;
   return std::isfinite(h_m) && h_m >= kMinStandingHeadHeight_m && h_m <= kMaxStandingHeadHeight_m;
 }

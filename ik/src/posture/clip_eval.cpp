@@ -57,6 +57,11 @@ PostureInput HeadOnlyBodyFrame::Make(const ClipFrame& fr, float h_m, Posture las
   in.right_hand_body_m = q_body_world * (fr.right_hand_m - origin);
   in.hands_valid = std::isfinite(fr.left_hand_m.y + fr.right_hand_m.y);
   in.standing_head_height_m = h_m;
+  // The world head and the heading, as the solver gives them: the improved classifier takes
+  // its velocity there, so its scores here and inside the solver agree.
+  in.head_world_m = fr.head_m;
+  in.heading_rad = heading_rad_;
+  in.head_world_valid = true;
   return in;
 }
 

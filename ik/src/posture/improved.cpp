@@ -11,6 +11,11 @@ namespace {
 
 // Samples further apart than this do not give a speed (device drop-out, first frame).
 constexpr float kMaxSpeedGap_s = 0.25f;
+// Frame intervals do not add up exactly (60 Hz is 16.67 ms); a hold that has lasted within
+// this of its time counts as done.
+constexpr float kHoldSlack_s = 1e-4f;
+// A cue margin of 4 % of h (or of the enter speed) is full confidence.
+constexpr float kConfidenceScaleFrac = 0.04f;
 
 // Threshold with hysteresis: `inside` when below `threshold`, widened by `band` for the
 // state we are already in so that noise at the edge does not flip it.
@@ -44,10 +49,6 @@ Posture ClassifyCues(const ImprovedParams& prm, const ImprovedCues& c, Posture c
     margin = std::min((c.speed_mps - step_speed) / prm.step_enter_speed_mps, height_margin);
     return Posture::step;
   }
-  if (c.offset_frac > prm.step_offset_frac && c.height_frac > prm.upright_height_frac) {
-    margin = std::min(c.offset_frac - prm.step_offset_frac, c.height_frac - prm.upright_height_frac);
-    return Posture::step;
-  }
   if (c.height_frac > prm.jump_height_frac) {
     margin = c.height_frac - prm.jump_height_frac;
     return Posture::step;
@@ -73,29 +74,38 @@ Posture ClassifyCues(const ImprovedParams& prm, const ImprovedCues& c, Posture c
 void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedState& st,
                  PostureOutput& out) noexcept {
   const float h_m = in.standing_head_height_m;
-  // Horizontal head speed, low-passed; a gap or backwards time restarts the filter.
+  // Head velocity, low-passed as a vector. It is taken in the world when the caller gives
+  // the world head: the body-frame origin follows the feet, so there a walking head looks
+  // as if it stood over its support. A gap, backwards time or a change of frame restarts
+  // the filter; a restarted filter averages its first samples (warm-up) instead of
+  // starting from zero, so a clip or a tracking session that begins mid-walk is a step
+  // within a few frames.
+  const bool world = in.head_world_valid;
+  const glm::vec3 head_m = world ? in.head_world_m : in.head_body_m;
   float dt_s = 0.0f;
   if (st.has_last) dt_s = static_cast<float>(in.t_ns - st.last_t_ns) * 1e-9f;
-  if (st.has_last && dt_s > 0.0f && dt_s <= kMaxSpeedGap_s) {
-    const glm::vec3 dp = in.head_body_m - st.last_head_body_m;
-    const float inst_mps = std::hypot(dp.x, dp.z) / dt_s;
-    const float alpha = dt_s / (prm.speed_tau_s + dt_s);
-    st.speed_mps += alpha * (inst_mps - st.speed_mps);
-    st.vertical_speed_mps += alpha * (dp.y / dt_s - st.vertical_speed_mps);
+  if (st.has_last && dt_s > 0.0f && dt_s <= kMaxSpeedGap_s && world == st.last_was_world) {
+    const glm::vec3 inst_mps = (head_m - st.last_head_m) / dt_s;
+    ++st.velocity_samples;
+    const float alpha = std::max(dt_s / (prm.speed_tau_s + dt_s),
+                                 1.0f / static_cast<float>(st.velocity_samples));
+    st.velocity_mps += alpha * (inst_mps - st.velocity_mps);
   } else {
-    st.speed_mps = 0.0f;
-    st.vertical_speed_mps = 0.0f;
+    st.velocity_mps = glm::vec3(0.0f);
+    st.velocity_samples = 0;
     dt_s = 0.0f;
   }
-  st.last_head_body_m = in.head_body_m;
+  st.speed_mps = std::hypot(st.velocity_mps.x, st.velocity_mps.z);
+  st.vertical_speed_mps = st.velocity_mps.y;
+  st.last_head_m = head_m;
+  st.last_was_world = world;
   st.last_t_ns = in.t_ns;
   st.has_last = true;
 
   ImprovedCues cues;
-  cues.height_frac = in.head_body_m.y / h_m;
+  cues.height_frac = (in.head_body_m.y + prm.height_lead_s * st.vertical_speed_mps) / h_m;
   cues.speed_mps = st.speed_mps;
   cues.vertical_speed_mps = st.vertical_speed_mps;
-  cues.offset_frac = std::hypot(in.head_body_m.x, in.head_body_m.z) / h_m;
   cues.pitch_rad = HeadPitch_rad(in.head_orientation_body);
   if (in.hands_valid) {
     cues.lowest_hand_frac = std::min(in.left_hand_body_m.y, in.right_hand_body_m.y) / h_m;
@@ -103,7 +113,8 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   float margin = 0.0f;
   const Posture raw = ClassifyCues(prm, cues, st.reported, margin);
 
-  // Hold time: a different state is reported only after it has persisted for hold_s.
+  // Hold time: a different state is reported only after it has persisted for hold_s
+  // (step_exit_hold_s when leaving a step).
   if (raw == st.reported) {
     st.pending = raw;
     st.pending_s = 0.0f;
@@ -113,13 +124,14 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
     st.pending = raw;
     st.pending_s = 0.0f;
   }
-  if (raw != st.reported && st.pending_s >= prm.hold_s) {
+  const float hold_s = st.reported == Posture::step ? prm.step_exit_hold_s : prm.hold_s;
+  if (raw != st.reported && st.pending_s >= hold_s - kHoldSlack_s) {
     st.reported = raw;
     st.pending_s = 0.0f;
   }
-  // Confidence: the cue margin (in units of the band) while agreeing, lower while a
-  // different state is pending.
-  const float sure = std::clamp(margin / (2.0f * prm.band_frac), 0.0f, 1.0f);
+  // Confidence: the cue margin (in units of kConfidenceScaleFrac) while agreeing, lower
+  // while a different state is pending.
+  const float sure = std::clamp(margin / kConfidenceScaleFrac, 0.0f, 1.0f);
   out.state = st.reported;
   out.confidence = raw == st.reported ? 0.5f + 0.5f * sure : 0.5f * (1.0f - sure);
 }
