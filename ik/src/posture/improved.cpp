@@ -87,11 +87,14 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   if (st.has_last && dt_s > 0.0f && dt_s <= kMaxSpeedGap_s && world == st.last_was_world) {
     const glm::vec3 inst_mps = (head_m - st.last_head_m) / dt_s;
     ++st.velocity_samples;
-    const float alpha = std::max(dt_s / (prm.speed_tau_s + dt_s),
-                                 1.0f / static_cast<float>(st.velocity_samples));
+    const float warm = 1.0f / static_cast<float>(st.velocity_samples);
+    const float alpha = std::max(dt_s / (prm.speed_tau_s + dt_s), warm);
     st.velocity_mps += alpha * (inst_mps - st.velocity_mps);
+    const float alpha_level = std::max(dt_s / (prm.level_tau_s + dt_s), warm);
+    st.level_vertical_mps += alpha_level * (inst_mps.y - st.level_vertical_mps);
   } else {
     st.velocity_mps = glm::vec3(0.0f);
+    st.level_vertical_mps = 0.0f;
     st.velocity_samples = 0;
     dt_s = 0.0f;
   }
@@ -105,7 +108,7 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   ImprovedCues cues;
   cues.height_frac = (in.head_body_m.y + prm.height_lead_s * st.vertical_speed_mps) / h_m;
   cues.speed_mps = st.speed_mps;
-  cues.vertical_speed_mps = st.vertical_speed_mps;
+  cues.vertical_speed_mps = st.level_vertical_mps;
   cues.pitch_rad = HeadPitch_rad(in.head_orientation_body);
   if (in.hands_valid) {
     cues.lowest_hand_frac = std::min(in.left_hand_body_m.y, in.right_hand_body_m.y) / h_m;

@@ -29,8 +29,11 @@ struct ImprovedParams {
   float step_enter_speed_mps = 0.50f;
   float step_exit_speed_mps = 0.30f;
   // A squat also moves the head forward fast, but mostly downwards: horizontal speed only
-  // counts as walking while the vertical speed is below this fraction of it.
+  // counts as walking while the vertical speed is below this fraction of it. That vertical
+  // speed has its own, faster low-pass: a squat starts with the head tipping forward, and
+  // the slower filter would see the descent only after the forward motion.
   float step_max_vertical_ratio = 0.4f;
+  float level_tau_s = 0.05f;
   float jump_height_frac = 1.05f;      // head this far above standing: the feet left the floor
   float step_min_height_frac = 0.80f;  // no steps while the head is this low (squatting)
   float speed_tau_s = 0.15f;           // low-pass of the head velocity
@@ -58,6 +61,7 @@ struct ImprovedState {
   int velocity_samples = 0;      // samples since the filter (re)started; warms the low-pass up
   float speed_mps = 0.0f;           // horizontal part of velocity_mps
   float vertical_speed_mps = 0.0f;  // vertical part (signed)
+  float level_vertical_mps = 0.0f;  // vertical speed through the faster level_tau_s filter
   glm::vec3 last_head_m{0.0f};
   bool last_was_world = false;      // which frame last_head_m is in
   std::int64_t last_t_ns = 0;
@@ -73,7 +77,7 @@ void RunImproved(const ImprovedParams& params, const PostureInput& in, ImprovedS
 struct ImprovedCues {
   float height_frac = 1.0f;   // head height / standing head height (RunImproved adds the lead)
   float speed_mps = 0.0f;     // filtered horizontal head speed
-  float vertical_speed_mps = 0.0f;
+  float vertical_speed_mps = 0.0f;  // for the level check (the faster filter)
   float pitch_rad = 0.0f;     // head forward vector above the horizontal (down < 0)
   float lowest_hand_frac = 1.0f;  // lower hand height / h; 1 when the hands are invalid
 };
