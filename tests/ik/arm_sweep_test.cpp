@@ -6,10 +6,26 @@
 #include <glm/geometric.hpp>
 
 #include "proprio/ik/arm_ik.hpp"
+#include "proprio/ik/hand_offset.hpp"
 #include "proprio/ik/skeleton.hpp"
 
 namespace proprio::ik {
 namespace {
+
+// The mocap wrist marker at its reference (relaxed) pose: the forearm leaves the wrist
+// upwards, backwards and a little inwards, so a relaxed arm's elbow is behind the hand and
+// at the body's side, not straight above the wrist or out in front.
+TEST(ArmSweep, RelaxedWristMarkerElbowIsBehindAndInside) {
+  const Pose identity{glm::vec3(0.3f, 1.0f, 0.0f), glm::quat(1.0f, 0.0f, 0.0f, 0.0f)};
+  const glm::vec3 right = ForearmDirection(identity, OffsetFor(ControllerModel::wrist_marker));
+  const glm::vec3 left = ForearmDirection(identity, Mirrored(OffsetFor(ControllerModel::wrist_marker)));
+  EXPECT_NEAR(glm::length(right), 1.0f, 1e-5f);
+  EXPECT_GT(right.y, 0.85f);   // mostly up
+  EXPECT_GT(right.z, 0.25f);   // back (+z)
+  EXPECT_LT(right.x, -0.05f);  // towards the body (-x for the right arm)
+  EXPECT_GT(left.x, 0.05f);    // and +x for the left one
+  EXPECT_NEAR(left.z, right.z, 1e-6f);
+}
 
 TEST(ArmSweep, NoElbowFlipAlongAHorizontalArc) {
   const BodyDimensions body = MakeBodyDimensions(1.75f, 1.55f);

@@ -1,5 +1,6 @@
 // Pelvis heading: the body turns only when the estimate is more than 15 deg off, then
-// follows it; hands behind the pelvis carry no weight.
+// follows it; hands behind the pelvis carry no weight. A standing user's hips follow only
+// part of a look to the side; a walking one faces the gaze.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -20,17 +21,27 @@ HeadingInput Gaze(float yaw_rad, std::int64_t t_ns) {
   return in;
 }
 
-float RunFor(PelvisHeadingFilter& f, float yaw_rad, float seconds, std::int64_t& t_ns) {
+float RunFor(PelvisHeadingFilter& f, float yaw_rad, float seconds, std::int64_t& t_ns,
+             float travel_mps = 0.0f) {
   HeadingOutput out;
   for (int i = 0; i < static_cast<int>(seconds * 90.0f); ++i) {
     t_ns += 11'111'111;
-    EXPECT_TRUE(f.Run(Gaze(yaw_rad, t_ns), out));
+    HeadingInput in = Gaze(yaw_rad, t_ns);
+    in.travel_speed_mps = travel_mps;
+    EXPECT_TRUE(f.Run(in, out));
   }
   return out.heading_rad;
 }
 
+// The paper's estimate: the plain gaze (no standing share).
+HeadingParams Paper() {
+  HeadingParams p;
+  p.gaze_share = 1.0f;
+  return p;
+}
+
 TEST(PelvisHeading, HysteresisAtFifteenDegrees) {
-  PelvisHeadingFilter f;
+  PelvisHeadingFilter f(Paper());
   std::int64_t t = 1;
   EXPECT_NEAR(RunFor(f, 0.0f, 0.5f, t), 0.0f, 1e-5f);
   EXPECT_NEAR(RunFor(f, 14.0f * kDeg, 2.0f, t), 0.0f, 1e-5f) << "14 deg: no turn";
@@ -43,7 +54,7 @@ TEST(PelvisHeading, HysteresisAtFifteenDegrees) {
 }
 
 TEST(PelvisHeading, TurnIsInterpolatedNotSnapped) {
-  PelvisHeadingFilter f;
+  PelvisHeadingFilter f(Paper());
   std::int64_t t = 1;
   RunFor(f, 0.0f, 0.2f, t);
   HeadingOutput out;
@@ -55,7 +66,7 @@ TEST(PelvisHeading, TurnIsInterpolatedNotSnapped) {
 }
 
 TEST(PelvisHeading, HandWeightFallsToZeroBehindThePelvis) {
-  PelvisHeadingFilter f;
+  PelvisHeadingFilter f(Paper());
   HeadingInput in = Gaze(0.0f, 1);
   in.right_valid = true;
   in.right_hand_m = {0.5f, 1.0f, 0.3f};  // to the right and behind the pelvis
@@ -67,6 +78,31 @@ TEST(PelvisHeading, HandWeightFallsToZeroBehindThePelvis) {
   const float weak = f.Estimate(in, 0.0f);
   EXPECT_LT(weak, 0.0f);
   EXPECT_GT(weak, pulled);
+}
+
+TEST(PelvisHeading, StandingHipsFollowOnlyPartOfALookToTheSide) {
+  const HeadingParams p;  // defaults: share 0.45, anchor 8 s
+  PelvisHeadingFilter f(p);
+  std::int64_t t = 1;
+  RunFor(f, 0.0f, 0.5f, t);
+  // A 90 deg look to the side while standing: the hips turn by about the share of it.
+  const float after_1s = RunFor(f, 90.0f * kDeg, 1.0f, t);
+  EXPECT_GT(after_1s, 0.8f * p.gaze_share * 90.0f * kDeg);
+  EXPECT_LT(after_1s, 1.3f * p.gaze_share * 90.0f * kDeg) << "the hips do not follow the whole look";
+  // A look held for long: the body comes round to it (the anchor follows).
+  EXPECT_NEAR(RunFor(f, 90.0f * kDeg, 40.0f, t), 90.0f * kDeg, 16.0f * kDeg);
+  // A look that is under the threshold after the share (20 deg x 0.45) turns nothing.
+  PelvisHeadingFilter g(p);
+  std::int64_t t2 = 1;
+  RunFor(g, 0.0f, 0.5f, t2);
+  EXPECT_NEAR(RunFor(g, 20.0f * kDeg, 1.0f, t2), 0.0f, 1e-5f);
+}
+
+TEST(PelvisHeading, WalkingFacesTheWholeGaze) {
+  PelvisHeadingFilter f;
+  std::int64_t t = 1;
+  RunFor(f, 0.0f, 0.5f, t, 1.2f);
+  EXPECT_NEAR(RunFor(f, 90.0f * kDeg, 1.0f, t, 1.2f), 90.0f * kDeg, 2.5f * kDeg);
 }
 
 }  // namespace

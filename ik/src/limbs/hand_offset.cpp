@@ -8,10 +8,13 @@ HandOffset OffsetFor(ControllerModel model) noexcept {
   HandOffset o;
   switch (model) {
     case ControllerModel::wrist_marker:
-      // Relaxed stand at the reference frame: forearm goes up from the wrist.
+      // Relaxed stand at the reference frame: the forearm goes up from the wrist, and (the
+      // elbows slightly bent, at the sides) back and a little inwards. Median over the 13
+      // shared clips' reference frames: inwards 0.12, up 0.90, back 0.37 (per-clip spread
+      // +-0.2), a population prior rather than a per-clip value.
       o.wrist_in_device_m = {0.0f, 0.0f, 0.0f};
       o.palm_in_device_m = {0.0f, -0.07f, 0.0f};
-      o.forearm_in_device = {0.0f, 1.0f, 0.0f};
+      o.forearm_in_device = glm::normalize(glm::vec3(-0.12f, 0.90f, 0.37f));
       break;
     case ControllerModel::valve_index:
       o.wrist_in_device_m = {0.0f, -0.015f, 0.13f};

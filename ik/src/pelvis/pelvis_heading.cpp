@@ -21,6 +21,7 @@ bool PelvisHeadingFilter::Validate(const HeadingInput& in) const noexcept {
 
 void PelvisHeadingFilter::Reset(float heading_rad) noexcept {
   heading_rad_ = WrapPi(heading_rad);
+  anchor_rad_ = heading_rad_;
   turning_ = false;
   has_state_ = true;
   last_t_ns_ = 0;
@@ -29,6 +30,15 @@ void PelvisHeadingFilter::Reset(float heading_rad) noexcept {
 float PelvisHeadingFilter::Estimate(const HeadingInput& in, float current_rad) const noexcept {
   const glm::vec3 fwd = Forward(current_rad);
   glm::vec3 e = SafeNormalize(Flat(in.gaze), fwd);
+  // Standing: only a share of the gaze's turn away from the anchor reaches the hips.
+  const float walk = std::clamp((in.travel_speed_mps - p_.walk_share_from_mps) /
+                                    std::max(p_.walk_share_full_mps - p_.walk_share_from_mps, 1e-3f),
+                                0.0f, 1.0f);
+  const float share = p_.gaze_share + (1.0f - p_.gaze_share) * walk;
+  if (share < 1.0f) {
+    const float gaze_yaw = std::atan2(-e.x, -e.z);
+    e = Forward(anchor_rad_ + share * WrapPi(gaze_yaw - anchor_rad_));
+  }
   const auto add_hand = [&](const glm::vec3& hand) {
     // Weight falls to 0 as the hand comes back to (and behind) the pelvis.
     const float ahead_m = glm::dot(Flat(hand - in.pelvis_m), fwd);
@@ -58,6 +68,13 @@ bool PelvisHeadingFilter::Run(const HeadingInput& in, HeadingOutput& out) noexce
     const float step = std::min(std::fabs(diff), p_.turn_rate_radps * dt_s);
     heading_rad_ = WrapPi(heading_rad_ + std::copysign(step, diff));
     if (std::fabs(WrapPi(est - heading_rad_)) < p_.settle_rad) turning_ = false;
+  }
+  // The anchor is the gaze's yaw low-passed: a look held long enough becomes the heading.
+  const glm::vec3 g = Flat(in.gaze);
+  if (std::fabs(g.x) + std::fabs(g.z) > 1e-6f) {
+    const float gaze_yaw = std::atan2(-g.x, -g.z);
+    const float a = p_.anchor_time_s > 0.0f ? dt_s / (p_.anchor_time_s + dt_s) : 1.0f;
+    anchor_rad_ = WrapPi(anchor_rad_ + a * WrapPi(gaze_yaw - anchor_rad_));
   }
   out.heading_rad = heading_rad_;
   out.estimate_rad = est;

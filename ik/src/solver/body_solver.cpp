@@ -112,6 +112,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   hi.right_hand_m = wrist[1];
   hi.left_valid = hand_ok[0];
   hi.right_valid = hand_ok[1];
+  hi.travel_speed_mps = has_last_ ? glm::length(neck_velocity_mps_) : 0.0f;
   HeadingOutput ho;
   if (!heading_.Run(hi, ho)) ho.heading_rad = HeadingOf(q_head);
   const float heading = ho.heading_rad;
@@ -145,7 +146,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
 
   // How upright the trunk must be for this neck height (1: standing/walking, 0: bent ~35
   // deg or more). An upright body stands over its pelvis, a bent one over its feet.
-  const float cos_lo = 0.82f, cos_hi = 0.97f;  // trunk tilts of ~35 and ~14 deg
+  const float cos_lo = cfg_.upright_cos_lo, cos_hi = cfg_.upright_cos_hi;
   const float upright = std::clamp(
       (neck.y - (b.pelvis_height_m + trunk * cos_lo)) / (trunk * (cos_hi - cos_lo)), 0.0f, 1.0f);
 

@@ -33,6 +33,10 @@ struct BodySolverConfig {
   float spine_bend_limit_rad = 0.45f;  // per spine joint
   float chest_twist_share = 0.3f;      // of the head's and hands' yaw off the pelvis
   float travel_smoothing_s = 0.12f;    // low-pass of the body's travel velocity
+  // Trunk uprightness from the neck's height: cosines of the trunk tilt at which the body
+  // counts as fully bent (0) and fully upright (1). An upright body stands over its pelvis.
+  float upright_cos_lo = 0.82f;  // ~35 deg
+  float upright_cos_hi = 0.97f;  // ~14 deg
   TeleportParams teleport{};
 };
 

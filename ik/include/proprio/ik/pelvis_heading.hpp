@@ -16,6 +16,14 @@ struct HeadingParams {
   float turn_rate_radps = 4.0f;        // interpolation speed while turning
   float hand_weight = 0.5f;            // weight of a hand far in front of the pelvis
   float hand_full_weight_m = 0.45f;    // forward distance (from the pelvis) of full weight
+  // The gaze term is the gaze's yaw pulled towards a slow "anchor" (the gaze's yaw
+  // low-passed over anchor_time_s): a standing user's hips follow only part of a look to
+  // the side (mocap: hips turn ~0.3-0.4x of it), a look held for long becomes the heading,
+  // and a walking user faces where the head goes. gaze_share = 1 is the paper's plain gaze.
+  float gaze_share = 0.45f;            // of the gaze's yaw off the anchor, while standing
+  float anchor_time_s = 8.0f;          // how slowly the anchor follows the heading
+  float walk_share_from_mps = 0.3f;    // travel speed where the share starts rising to 1
+  float walk_share_full_mps = 0.6f;    // travel speed of the full (paper) gaze share
 };
 
 struct HeadingInput {
@@ -27,6 +35,7 @@ struct HeadingInput {
   glm::vec3 right_hand_m{0.0f};
   bool left_valid = false;
   bool right_valid = false;
+  float travel_speed_mps = 0.0f;  // the body's smoothed horizontal speed (0 = standing)
 };
 
 struct HeadingOutput {
@@ -47,6 +56,7 @@ class PelvisHeadingFilter {
  private:
   HeadingParams p_;
   float heading_rad_ = 0.0f;
+  float anchor_rad_ = 0.0f;  // slow follower of the gaze's yaw (see gaze_share)
   std::int64_t last_t_ns_ = 0;
   bool turning_ = false;
   bool has_state_ = false;
