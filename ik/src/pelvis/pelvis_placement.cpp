@@ -27,11 +27,12 @@ PelvisOutput PlacePelvis(const PelvisParams& p, const PelvisInput& in) noexcept 
   if (in.posture == Posture::crouch) back *= 1.0f + c;
   if (in.posture == Posture::lean) back *= 1.0f - c;
   const float max_h = L * std::sin(p.max_trunk_tilt_rad);
+  const float reach_m = glm::length(neck_xz - support);
   glm::vec3 pelvis{support.x, P0, support.z};
   float share = 1.0f;  // of the neck's drop explained by bending at the hips
   for (int it = 0; it < 4; ++it) {
     const float drop = std::max(P0 - pelvis.y, 0.0f);
-    glm::vec3 xz = support - dir * (back * drop);
+    glm::vec3 xz = support - dir * (back * drop + p.lean_back_shift * reach_m);
     glm::vec3 h = neck_xz - xz;
     float hl = glm::length(h);
     if (hl > max_h) {

@@ -14,6 +14,9 @@ namespace proprio::ik {
 
 struct PelvisParams {
   float crouch_back_shift = 0.40f;  // pelvis moves back by this x its drop
+  // ... and by this x the neck's horizontal reach beyond the feet: a bow or a reach
+  // forward pushes the hips back so the body's weight stays over the feet.
+  float lean_back_shift = 0.25f;
   float classifier_weight = 0.35f;  // how far a confident posture state moves the mix
   float hip_tilt_share = 0.45f;     // share of the trunk tilt taken by the pelvis
   float max_trunk_tilt_rad = 1.3f;
