@@ -42,7 +42,9 @@ FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& opt
     : motion_(std::move(motion)), options_(options) {
   devices_[0] = index_device(DeviceRole::head, index_hmd_model(), "index-hmd", "Valve Index HMD (fake)", "hmd",
                              "FAKE-HMD-" + std::to_string(options.seed));
-  devices_[2] = index_device(DeviceRole::right_hand, index_controller_model(), "index-controller",
+  ImuModel controller = index_controller_model();
+  if (options.controller_rate_hz > 0.0) controller.rate_hz = static_cast<float>(options.controller_rate_hz);
+  devices_[2] = index_device(DeviceRole::right_hand, controller, "index-controller",
                              "Valve Index controller (fake)", "controller", "FAKE-RIGHT-" + std::to_string(options.seed));
   if (options.left_psmove) {
     FakeDeviceSpec& d = devices_[1];
@@ -52,7 +54,7 @@ FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& opt
     d.capabilities = {d.model.rate_hz, d.model.acc.range(), d.model.gyr.range(), true, true, true};
     d.parser_config.feature_reports = psmove_zcm1_calibration_blocks();
   } else {
-    devices_[1] = index_device(DeviceRole::left_hand, index_controller_model(), "index-controller",
+    devices_[1] = index_device(DeviceRole::left_hand, controller, "index-controller",
                                "Valve Index controller (fake)", "controller", "FAKE-LEFT-" + std::to_string(options.seed));
   }
 }
@@ -80,7 +82,10 @@ std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
     stream.first_seq = static_cast<std::uint8_t>(rng());
     stream.first_slot = static_cast<std::uint8_t>(rng() % 3);
     if (role != DeviceRole::head) {
-      stream.ticks_per_sample = 192'773;
+      // 48 MHz device clock: 192 773 ticks apart in the captures (~249 Hz).
+      stream.ticks_per_sample = options_.controller_rate_hz > 0.0
+                                    ? static_cast<std::uint32_t>(48.0e6 / options_.controller_rate_hz + 0.5)
+                                    : 192'773u;
       stream.samples_per_report = {1, 1, 1, 1};
     }
     source = std::make_unique<IndexReportSource>(*motion_, part(role), d->model, stream, so);

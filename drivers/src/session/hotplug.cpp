@@ -216,6 +216,16 @@ void HotplugManager::pump(std::int64_t now_ns, int timeout_ms, SampleSink& sink)
   }
 }
 
+void HotplugManager::reap(int slot_index, std::int64_t now_ns) {
+  for (auto& s : slots_) {
+    if (s->index != slot_index || s->state != SlotState::running || !s->session) continue;
+    const SessionState st = s->session->state();
+    if (st == SessionState::disconnected || st == SessionState::failed) {
+      schedule_retry(*s, now_ns, s->session->reason());
+    }
+  }
+}
+
 bool HotplugManager::assign_role(int slot_index, DeviceRole role) noexcept {
   for (auto& s : slots_) {
     if (s->index != slot_index) continue;

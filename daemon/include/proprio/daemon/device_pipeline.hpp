@@ -45,6 +45,8 @@ class DevicePipeline {
   // Fuses one sample whose host time is known (see host_time).
   void push_sample(const drivers::ImuSample& s, std::int64_t host_ns) noexcept;
   void set_input(const drivers::InputState& input) noexcept { state_.input = input; }
+  // When the newest report was read (the start of the latency the solver measures).
+  void mark_report(std::int64_t read_ns) noexcept { state_.report_read_ns = read_ns; }
   void count_rejected(std::uint64_t rejected) noexcept { state_.reports_rejected = rejected; }
   // An absolute pose from a tracking system (lighthouse, cameras, the fake tracking channel).
   void feed_tracking(const Pose& T_world_device, std::int64_t t_ns, std::int64_t source_frame) noexcept;

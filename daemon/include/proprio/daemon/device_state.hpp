@@ -20,6 +20,7 @@ struct DeviceState {
   std::uint64_t samples = 0;           // IMU samples fused so far
   std::uint64_t reports_rejected = 0;
   std::int64_t source_frame = -1;      // replay: the clip frame behind the newest tracking pose
+  std::int64_t report_read_ns = 0;     // CLOCK_MONOTONIC when the newest report was read (latency)
 };
 
 }  // namespace proprio::daemon

@@ -75,6 +75,10 @@ class HotplugManager {
   // One read per running session (each waits at most timeout_ms; pass 0 to poll), then
   // handles sessions that failed or disconnected while reading.
   void pump(std::int64_t now_ns, int timeout_ms, SampleSink& sink);
+  // For callers whose own threads pump the running sessions (propriod's reader per device):
+  // handles a session of `slot_index` that failed or disconnected as pump() would. The
+  // thread that read it must have let go of it first.
+  void reap(int slot_index, std::int64_t now_ns);
 
   // User/config choice of role; survives replugs.
   bool assign_role(int slot_index, DeviceRole role) noexcept;

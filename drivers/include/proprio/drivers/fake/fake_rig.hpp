@@ -23,6 +23,9 @@ struct FakeRigOptions {
   double speed = 1.0;   // real-time factor; 0 = as fast as possible
   bool noise = true;
   bool left_psmove = true;  // false: the left hand is a second Index controller
+  // IMU rate of the fake Index controllers, one report per sample; 0: the captured ~249 Hz.
+  // 1000 makes a 3 x 1 kHz rig (with left_psmove = false) for the daemon's benchmark and soak.
+  double controller_rate_hz = 0.0;
   bool stale_first_report = true;
   EarthField field{};
   TrackingNoise tracking{};
