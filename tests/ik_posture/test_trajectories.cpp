@@ -48,24 +48,31 @@ float Ease(float u) { return 0.5f - 0.5f * std::cos(kPi * std::clamp(u, 0.0f, 1.
 }  // namespace
 
 TEST(Trajectories, WalkingHeadIsAStepEvenThoughTheBodyOriginFollowsTheFeet) {
-  PostureClassifier c;
-  PostureOutput out;
-  glm::vec3 origin{0.0f};
-  Tally after_start;
-  int first_step = -1;
-  for (int i = 0; i < 300; ++i) {  // 5 s at 1.1 m/s, 2 steps/s
-    const float t = static_cast<float>(i) * kDt_s;
-    const glm::vec3 head{0.03f * std::sin(2.0f * kPi * 1.0f * t),          // sway to the side
-                         kH - 0.01f + 0.02f * std::cos(2.0f * kPi * 2.0f * t),  // gait bob
-                         -1.1f * t};
-    if (i % 30 == 0) origin = {head.x, 0.0f, head.z};  // a footfall re-centres the feet
-    ASSERT_TRUE(c.Run(Frame(i, head, origin, -0.1f, 0.9f), out));
-    if (out.state == Posture::step && first_step < 0) first_step = i;
-    if (i >= 15) after_start.Add(out.state);
+  // A slow, a normal and a fast walk; the gait bob and sway grow with the speed.
+  for (const float speed_mps : {0.7f, 1.1f, 1.5f}) {
+    PostureClassifier c;
+    PostureOutput out;
+    glm::vec3 origin{0.0f};
+    Tally after_start;
+    int first_step = -1;
+    const float steps_hz = 1.4f + 0.6f * speed_mps;
+    const float bob_m = 0.012f + 0.008f * speed_mps;
+    for (int i = 0; i < 300; ++i) {  // 5 s
+      const float t = static_cast<float>(i) * kDt_s;
+      const glm::vec3 head{0.03f * std::sin(kPi * steps_hz * t),  // sway: one cycle per 2 steps
+                           kH - bob_m + bob_m * std::cos(2.0f * kPi * steps_hz * t),  // bob
+                           -speed_mps * t};
+      // A footfall re-centres the feet under the head (what the solver's stepper does).
+      if (i % static_cast<int>(60.0f / steps_hz) == 0) origin = {head.x, 0.0f, head.z};
+      ASSERT_TRUE(c.Run(Frame(i, head, origin, -0.1f, 0.9f), out));
+      if (out.state == Posture::step && first_step < 0) first_step = i;
+      if (i >= 15) after_start.Add(out.state);
+    }
+    EXPECT_GE(first_step, 0) << speed_mps;
+    EXPECT_LE(first_step, 12) << speed_mps;  // within 0.2 s
+    EXPECT_EQ(after_start.of(Posture::step), 285)
+        << speed_mps << " m/s: every frame after the first quarter second";
   }
-  EXPECT_GE(first_step, 0);
-  EXPECT_LE(first_step, 12);  // within 0.2 s
-  EXPECT_EQ(after_start.of(Posture::step), 285) << "every frame after the first quarter second";
 }
 
 TEST(Trajectories, SlowCrouchIsACrouchAndNeverAStep) {
