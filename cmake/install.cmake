@@ -68,9 +68,15 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/docs/service.md)
 endif()
 
 # Debian package.
+# Anything else gives a package whose udev rules udev never reads (/usr/local/lib/udev) and whose
+# configuration is not in /etc, so cpack refuses it with the fix instead of building it.
 if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
   message(STATUS "proprio: CMAKE_INSTALL_PREFIX is ${CMAKE_INSTALL_PREFIX}; configure with "
                  "-DCMAKE_INSTALL_PREFIX=/usr before `cpack -G DEB`")
+  file(WRITE ${PROPRIO_GEN_DIR}/deb_prefix_guard.cmake
+    "message(FATAL_ERROR \"proprio: this build installs into ${CMAKE_INSTALL_PREFIX}; a .deb needs /usr: "
+    "cmake -B ${PROJECT_BINARY_DIR} -DCMAKE_INSTALL_PREFIX=/usr, then cpack -G DEB again\")\n")
+  set(CPACK_PRE_BUILD_SCRIPTS ${PROPRIO_GEN_DIR}/deb_prefix_guard.cmake)
 endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME proprio)
@@ -85,10 +91,16 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, udev")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
+# libproprio_shm.so.1 is a public library: a shlibs file for packages built against it, and the
+# ldconfig trigger so the loader cache knows it right after installation (CPack only adds its
+# ldconfig calls to maintainer scripts it writes itself, and ours are in systemd/packaging/).
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+file(WRITE ${PROPRIO_GEN_DIR}/triggers "activate-noawait ldconfig\n")
 # The configuration is the administrator's once installed: dpkg keeps local edits on upgrade.
 file(WRITE ${PROPRIO_GEN_DIR}/conffiles "${CMAKE_INSTALL_FULL_SYSCONFDIR}/proprio/propriod.toml\n")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${PROPRIO_GEN_DIR}/conffiles
+  ${PROPRIO_GEN_DIR}/triggers
   ${PROJECT_SOURCE_DIR}/systemd/packaging/postinst
   ${PROJECT_SOURCE_DIR}/systemd/packaging/prerm
   ${PROJECT_SOURCE_DIR}/systemd/packaging/postrm)
