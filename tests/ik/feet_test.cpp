@@ -1,5 +1,6 @@
 // Feet: planted feet never slide, standing sway and crouching do not make steps, ankles
 // never go through the floor, and walking steps the feet along with the body.
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -122,6 +123,54 @@ TEST(BodySolver, RejectsMissingHeadAndStaysFiniteWithoutHands) {
   }
   EXPECT_NEAR(glm::length(out.joints_world[index(Bone::head)].position_m - in.head.pose.position_m), 0.0f, 1e-6f);
   EXPECT_EQ(out.joint_flags[index(Bone::leftHand)] & kJointTracked, 0u);
+}
+
+// A synthetic walker whose head bobs 4 cm at one minimum per step (period 0.55 s) while
+// travelling at 1.2 m/s: after the first steps, each foot lifts on the frame after a head
+// minimum (double support), the feet alternate, and they land ahead of the pelvis.
+TEST(Feet, WalkingStepsFollowTheHeadBob) {
+  BodySolver solver(MarkerConfig());
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  FootTrack track[2];
+  constexpr float kPeriod = 0.55f, kSpeed = 1.2f;
+  glm::vec3 head{0.0f, b.head_joint_height_m, 0.0f};
+  int lifts_checked = 0, lifts_on_minimum = 0, last_lifted = -1, alternations = 0, lifts = 0;
+  float min_land_ahead_m = 10.0f;
+  std::array<bool, 2> was_planted{true, true};
+  for (int f = 0; f < 540; ++f) {  // 1 s still, then 5 s of walking
+    const float t = static_cast<float>(f) / 90.0f;
+    const float tw = t - 1.0f;
+    if (tw > 0.0f) head.z -= kSpeed / 90.0f;
+    // Minima at tw = k * kPeriod (bob 4 cm peak to peak), lateral sway at half that rate.
+    head.y = b.head_joint_height_m - (tw > 0.0f ? 0.02f + 0.02f * std::cos(6.2831853f * tw / kPeriod) : 0.0f);
+    head.x = tw > 0.0f ? 0.02f * std::sin(3.14159265f * tw / kPeriod) : 0.0f;
+    ASSERT_TRUE(solver.Run(Frame(f, head, b), out));
+    const glm::vec3 pelvis = out.joints_world[index(Bone::hips)].position_m;
+    for (std::size_t s = 0; s < 2; ++s) {
+      const bool planted = solver.diagnostics().foot_planted[s];
+      const glm::vec3 ankle = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
+      track[s].Update(planted, ankle);
+      EXPECT_GE(ankle.y, b.ankle_height_m - 1e-4f);
+      if (was_planted[s] && !planted && tw > 2.0f) {  // a lift, once the period is known
+        ++lifts_checked;
+        const float since_min = std::fmod(tw, kPeriod);
+        if (since_min < 0.05f) ++lifts_on_minimum;  // within ~4 frames of the minimum
+      }
+      if (was_planted[s] && !planted) {
+        ++lifts;
+        if (last_lifted >= 0 && static_cast<int>(s) != last_lifted) ++alternations;
+        last_lifted = static_cast<int>(s);
+      }
+      if (!was_planted[s] && planted && tw > 2.0f) min_land_ahead_m = std::min(min_land_ahead_m, pelvis.z - ankle.z);
+      was_planted[s] = planted;
+    }
+  }
+  ASSERT_GE(lifts_checked, 4);
+  EXPECT_GE(lifts_on_minimum, lifts_checked - 1) << "steps start at the head's minima";
+  EXPECT_GE(alternations, lifts - 2) << "the feet alternate";
+  EXPECT_GT(min_land_ahead_m, 0.05f) << "a walking foot lands ahead of the pelvis";
+  for (int s = 0; s < 2; ++s) EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
 }
 
 }  // namespace

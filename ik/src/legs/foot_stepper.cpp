@@ -25,7 +25,8 @@ glm::vec3 FootStepper::Spot(int foot, const StepperInput& in) const noexcept {
   const glm::vec3 fwd{-std::sin(in.heading_rad), 0.0f, -std::cos(in.heading_rad)};
   glm::vec3 spot = Flat(in.balance_m) + right * (side * p_.stance_half_width_m * in.scale) -
                    fwd * (p_.ankle_behind_m * in.scale) +
-                   Flat(velocity_mps_) * p_.lead_time_s;
+                   Flat(velocity_mps_) * (bob_timed_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * step_period_s_)
+                                                     : p_.lead_time_s);
   spot.y = in.ankle_height_m;
   return spot;
 }
@@ -43,8 +44,58 @@ void FootStepper::Initialise(const StepperInput& in) noexcept {
     foot.yaw_rad = in.heading_rad;
   }
   velocity_mps_ = glm::vec3(0.0f);
+  travel_slow_mps_ = glm::vec3(0.0f);
   last_t_ns_ = in.t_ns;
+  head_samples_ = 0;
+  last_min_t_ns_ = 0;
+  step_period_s_ = 0.0f;
   initialised_ = true;
+}
+
+bool FootStepper::DetectBobMinimum(const StepperInput& in) noexcept {
+  if (!p_.bob_timing || in.head_height_m <= 0.0f) {
+    head_samples_ = 0;
+    return false;
+  }
+  const float dt_s = head_samples_ > 0 && in.t_ns > last_t_ns_
+                         ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
+                         : 0.0f;
+  head_smooth_m_ = head_samples_ == 0 ? in.head_height_m
+                                      : head_smooth_m_ + (dt_s / (p_.bob_smoothing_s + dt_s)) * (in.head_height_m - head_smooth_m_);
+  const float h = head_smooth_m_;
+  bool minimum = false;
+  if (head_samples_ >= 2 && head_prev_m_ < head_prev2_m_ && head_prev_m_ <= h &&
+      head_peak_m_ - head_prev_m_ > p_.bob_min_dip_m * in.scale) {
+    const float since_s = last_min_t_ns_ > 0 ? static_cast<float>(in.t_ns - last_min_t_ns_) * 1e-9f : 0.0f;
+    if (last_min_t_ns_ == 0 || since_s > p_.min_step_period_s) {
+      if (since_s > p_.min_step_period_s && since_s < p_.max_step_period_s) {
+        step_period_s_ = step_period_s_ > 0.0f ? 0.5f * (step_period_s_ + since_s) : since_s;
+      }
+      last_min_t_ns_ = in.t_ns;
+      head_peak_m_ = head_prev_m_;
+      minimum = true;
+    }
+  }
+  head_peak_m_ = std::max(head_peak_m_, h);
+  if (head_samples_ == 0) head_peak_m_ = h;
+  head_prev2_m_ = head_samples_ > 0 ? head_prev_m_ : h;
+  head_prev_m_ = h;
+  head_samples_ = std::min(head_samples_ + 1, 2);
+  return minimum;
+}
+
+float FootStepper::BobSwing() const noexcept {
+  return std::clamp(p_.swing_share_of_period * step_period_s_, 0.2f, 1.5f * p_.swing_time_s);
+}
+
+void FootStepper::Lift(int f, float swing_s) noexcept {
+  auto& foot = feet_[static_cast<std::size_t>(f)];
+  foot.planted = false;
+  foot.phase = 0.0f;
+  foot.swing_s = swing_s;
+  foot.from_m = foot.ankle_m;
+  foot.from_yaw_rad = foot.yaw_rad;
+  last_swung_ = f;
 }
 
 bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
@@ -53,10 +104,18 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
   const float dt_s = in.t_ns > last_t_ns_
                          ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
                          : 0.0f;
+  const bool bob_minimum = DetectBobMinimum(in);
   last_t_ns_ = in.t_ns;
   velocity_mps_ = Flat(in.velocity_mps);
+  // The travel averaged over about a step: what is left of the velocity is the sway.
+  travel_slow_mps_ += (dt_s / (p_.sway_average_s + dt_s)) * (velocity_mps_ - travel_slow_mps_);
   const float speed = glm::length(velocity_mps_);
   const bool walking = speed > p_.walk_speed_mps * in.scale;
+  // Walking with a measured bob: the head's minima time the steps.
+  const bool bob_timed = walking && step_period_s_ > 0.0f && last_min_t_ns_ > 0 &&
+                         static_cast<float>(in.t_ns - last_min_t_ns_) * 1e-9f < p_.bob_memory_s;
+  bob_timed_ = bob_timed;
+  const float max_heel_lift_m = bob_timed ? p_.walk_max_heel_lift_m : p_.max_heel_lift_m;
 
   // Advance a swinging foot; its landing spot keeps tracking where the body is going.
   bool any_swing = false;
@@ -64,7 +123,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     auto& foot = feet_[static_cast<std::size_t>(f)];
     if (foot.planted) continue;
     any_swing = true;
-    foot.phase = std::min(1.0f, foot.phase + dt_s / p_.swing_time_s);
+    foot.phase = std::min(1.0f, foot.phase + dt_s / std::max(foot.swing_s, 0.05f));
     const glm::vec3 to = Spot(f, in);
     const float s = SmoothStep(foot.phase);
     foot.ankle_m = foot.from_m + (to - foot.from_m) * s;
@@ -87,20 +146,41 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       if (horiz < in.leg_length_m) {
         y = std::max(y, in.hip_m[f].y - std::sqrt(in.leg_length_m * in.leg_length_m - horiz * horiz));
       }
-      if (horiz < in.leg_length_m && y <= in.ankle_height_m + p_.max_heel_lift_m * in.scale) {
+      if (horiz < in.leg_length_m && y <= in.ankle_height_m + max_heel_lift_m * in.scale) {
         foot.ankle_m.y = y;
       } else {
-        foot.planted = false;
-        foot.phase = 0.0f;
-        foot.from_m = foot.ankle_m;
-        foot.from_yaw_rad = foot.yaw_rad;
-        last_swung_ = static_cast<int>(f);
+        // Never both feet in the air while walking: a swing past half-way lands where it is
+        // (it only drops, it never slides) so the trailing foot can go.
+        auto& other = feet_[1 - f];
+        if (bob_timed && !other.planted && other.phase > 0.5f) {
+          other.planted = true;
+          other.ankle_m.y = in.ankle_height_m;
+        }
+        Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s);
         any_swing = true;
       }
     }
   }
 
-  // Start a step: only from double support, the foot that is worst off first.
+  // Bob-timed walking: at each head minimum the trailing planted foot (furthest behind
+  // along the travel) swings, for a share of the measured step period.
+  // Only from double support: never both feet in the air.
+  if (bob_timed && bob_minimum && feet_[0].planted && feet_[1].planted) {
+    const glm::vec3 dir = velocity_mps_ / std::max(speed, 1e-4f);
+    const float behind0 = -glm::dot(Flat(feet_[0].ankle_m - in.balance_m), dir);
+    const float behind1 = -glm::dot(Flat(feet_[1].ankle_m - in.balance_m), dir);
+    int pick = behind0 >= behind1 ? 0 : 1;
+    // Which foot: the head sways over the stance foot, so in double support it is moving
+    // towards the foot that takes the weight; the other one lifts.
+    const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
+    const float sway_mps = glm::dot(velocity_mps_ - travel_slow_mps_, right);
+    if (std::fabs(sway_mps) > p_.sway_min_mps * in.scale) pick = sway_mps > 0.0f ? 0 : 1;
+    Lift(pick, BobSwing());
+    any_swing = true;
+  }
+
+  // Start a step: only from double support, the foot that is worst off first. While the
+  // bob times a walk, only a turn or a lost balance (far outside the support) steps here.
   if (!any_swing) {
     const glm::vec3 mid = SupportCentre(in.heading_rad, in.scale);
     const bool outside_support =
@@ -112,7 +192,8 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       const auto& foot = feet_[static_cast<std::size_t>(f)];
       const float off = glm::length(Flat(foot.ankle_m - Spot(f, in)));
       const float turn = std::fabs(WrapPi(in.heading_rad - foot.yaw_rad));
-      const bool want = off > threshold || turn > p_.turn_threshold_rad || outside_support;
+      const bool want = bob_timed ? turn > p_.turn_threshold_rad
+                                  : (off > threshold || turn > p_.turn_threshold_rad || outside_support);
       // While walking the feet alternate; otherwise the worse one goes.
       const float score = off / threshold + turn / p_.turn_threshold_rad +
                           (walking && f != last_swung_ ? 0.5f : 0.0f);
@@ -122,12 +203,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       }
     }
     if (pick >= 0) {
-      auto& foot = feet_[static_cast<std::size_t>(pick)];
-      foot.planted = false;
-      foot.phase = 0.0f;
-      foot.from_m = foot.ankle_m;
-      foot.from_yaw_rad = foot.yaw_rad;
-      last_swung_ = pick;
+      Lift(pick, p_.swing_time_s);
       any_swing = true;
     }
   }

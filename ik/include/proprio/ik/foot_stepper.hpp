@@ -24,6 +24,21 @@ struct StepperParams {
   float max_heel_lift_m = 0.07f;      // a planted foot out of reach may raise its ankle this much
   float walk_speed_mps = 0.35f;       // balance-point speed above which the gait is `walk`
   float lead_time_s = 0.20f;          // place the swing foot where the body is going
+  // Gait phase from the head's vertical bob: while walking the head is lowest in double
+  // support, as the trailing foot leaves the floor (mocap: head minima within ~30 ms of
+  // toe-off). Each minimum starts the trailing foot's swing; the swing lasts a share of
+  // the measured step period. Without a clear bob the distance rules above time the steps.
+  bool bob_timing = true;
+  float bob_min_dip_m = 0.012f;       // a minimum counts when this far below the last peak
+  float bob_smoothing_s = 0.04f;      // low-pass of the head height before looking for minima
+  float bob_memory_s = 1.0f;          // bob timing holds this long after the last minimum
+  float swing_share_of_period = 0.8f;
+  float walk_lead_share_of_period = 0.5f;  // bob-timed walk: land this x period ahead (x speed)
+  float walk_max_heel_lift_m = 0.10f;      // bob-timed walk: the trailing heel rises this much
+  float sway_min_mps = 0.04f;  // lateral sway speed that tells which foot lifts (else the trailing one)
+  float sway_average_s = 0.5f;  // the sway is the velocity minus its average over this long
+  float min_step_period_s = 0.3f;     // minima closer than this are noise, not steps
+  float max_step_period_s = 1.0f;
 };
 
 struct FootState {
@@ -34,6 +49,7 @@ struct FootState {
   glm::vec3 from_m{0.0f};
   float from_yaw_rad = 0.0f;
   float phase = 0.0f;       // 0..1
+  float swing_s = 0.45f;    // duration of this swing
 };
 
 struct StepperInput {
@@ -50,6 +66,7 @@ struct StepperInput {
   std::array<glm::vec3, 2> hip_m{};
   float leg_length_m = 0.0f;     // 0 = no reach check
   float scale = 1.0f;            // body height / 1.75 m: thresholds scale with the body
+  float head_height_m = 0.0f;    // tracked head height, for the gait phase (0 = unknown)
 };
 
 struct StepperOutput {
@@ -74,13 +91,24 @@ class FootStepper {
  private:
   [[nodiscard]] glm::vec3 Spot(int foot, const StepperInput& in) const noexcept;
   void Initialise(const StepperInput& in) noexcept;
+  // True on the frame after a head-height minimum (the bob's double support).
+  bool DetectBobMinimum(const StepperInput& in) noexcept;
+  void Lift(int foot, float swing_s) noexcept;
+  [[nodiscard]] float BobSwing() const noexcept;  // swing duration of a bob-timed step
 
   StepperParams p_;
   std::array<FootState, 2> feet_{};
   glm::vec3 velocity_mps_{0.0f};
+  glm::vec3 travel_slow_mps_{0.0f};
   std::int64_t last_t_ns_ = 0;
   int last_swung_ = 1;
   bool initialised_ = false;
+  // Head bob tracking (gait phase).
+  float head_smooth_m_ = 0.0f, head_prev_m_ = 0.0f, head_prev2_m_ = 0.0f, head_peak_m_ = 0.0f;
+  int head_samples_ = 0;
+  std::int64_t last_min_t_ns_ = 0;
+  float step_period_s_ = 0.0f;  // 0 = not measured yet
+  bool bob_timed_ = false;      // this frame's walk is timed by the head bob
 };
 
 }  // namespace proprio::ik
