@@ -2,11 +2,14 @@
 // python3 + numpy (bvh_eval.py exports the clips); skipped loudly when either is missing.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <unistd.h>
 #include <string>
+
+#include <glm/gtc/quaternion.hpp>
 
 #include "proprio/ik/posture/clip_eval.hpp"
 
@@ -138,4 +141,53 @@ TEST(PostureClips, BadFilesGiveAReadableError) {
   EXPECT_FALSE(pp::ReadSparseClip(bad.string(), clip, err));
   EXPECT_NE(err.find("header has no column"), std::string::npos) << err;
   fs::remove(bad);
+}
+
+// A user who stands and looks down 60 deg for 2 s, with the headset 9 cm above and 8 cm in
+// front of the head joint (bvh_eval.py export --hmd-offset 0,0.09,-0.08). The headset point
+// then dips 11 cm and moves forward; the harness must classify the head joint, as the solver
+// does, and say stand, not lean.
+TEST(PostureClips, HarnessClassifiesTheHeadJointNotTheHeadset) {
+  const fs::path path = fs::temp_directory_path() /
+                        ("proprio_posture_hmd_" + std::to_string(::getpid()) + ".sparse.csv");
+  const glm::vec3 offset{0.0f, 0.09f, -0.08f};
+  const float head_h = 1.6f;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "# calib_head_height_m=%.4f\n# calib_hmd_height_m=%.4f\n"
+                    "# hmd_offset_m=0,0.09,-0.08\n# hand_offset_m=0,0,0\n",
+                 static_cast<double>(head_h), static_cast<double>(head_h + offset.y));
+    std::fputs("frame,time_s,head_px,head_py,head_pz,head_qx,head_qy,head_qz,head_qw,"
+               "lhand_px,lhand_py,lhand_pz,lhand_qx,lhand_qy,lhand_qz,lhand_qw,"
+               "rhand_px,rhand_py,rhand_pz,rhand_qx,rhand_qy,rhand_qz,rhand_qw\n", f);
+    for (int i = 0; i < 180; ++i) {
+      // Level for 1 s, then pitched down 60 deg (about +X, down = negative).
+      const float pitch = i < 60 ? 0.0f : -1.047f;
+      const glm::quat q = glm::angleAxis(pitch, glm::vec3(1, 0, 0));
+      const glm::vec3 hmd = glm::vec3(0.0f, head_h, 0.0f) + q * offset;
+      std::fprintf(f, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+                      "-0.2,1.0,0,0,0,0,1,0.2,1.0,0,0,0,0,1\n",
+                   i, i / 60.0, static_cast<double>(hmd.x), static_cast<double>(hmd.y),
+                   static_cast<double>(hmd.z), static_cast<double>(q.x), static_cast<double>(q.y),
+                   static_cast<double>(q.z), static_cast<double>(q.w));
+    }
+    std::fclose(f);
+  }
+  pp::Clip clip;
+  std::string err;
+  ASSERT_TRUE(pp::ReadSparseClip(path.string(), clip, err)) << err;
+  fs::remove(path);
+  EXPECT_FLOAT_EQ(clip.head_joint_height_m, head_h);
+  EXPECT_FLOAT_EQ(clip.hmd_offset_m.z, -0.08f);
+  const auto states = pp::ClassifyClip(clip, PostureMode::improved);
+  ASSERT_EQ(states.size(), 180u);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    EXPECT_EQ(states[i].state, Posture::stand) << "frame " << i;
+  }
+  // Without the conversion the dipped headset would read as a lean.
+  pp::Clip raw = clip;
+  raw.head_joint_height_m = 0.0f;
+  raw.hmd_height_m = head_h + offset.y;
+  EXPECT_EQ(pp::ClassifyClip(raw, PostureMode::improved).back().state, Posture::lean);
 }

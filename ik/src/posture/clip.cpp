@@ -51,12 +51,25 @@ bool ReadSparseClip(const std::string& path, Clip& clip, std::string& error) {
   std::map<std::string, std::size_t> col;
   long line_no = 0;
   const std::string calib_key = "# calib_hmd_height_m=";
+  const std::string head_key = "# calib_head_height_m=";
+  const std::string offset_key = "# hmd_offset_m=";
   while (std::getline(f, line)) {
     ++line_no;
     if (line.empty()) continue;
     if (line[0] == '#') {
       if (line.rfind(calib_key, 0) == 0) {
         clip.hmd_height_m = std::strtof(line.c_str() + calib_key.size(), nullptr);
+      } else if (line.rfind(head_key, 0) == 0) {
+        clip.head_joint_height_m = std::strtof(line.c_str() + head_key.size(), nullptr);
+      } else if (line.rfind(offset_key, 0) == 0) {
+        const auto v = SplitCsv(line.substr(offset_key.size()));
+        if (v.size() != 3) {
+          error = path + ":" + std::to_string(line_no) + ": hmd_offset_m needs x,y,z";
+          return false;
+        }
+        for (std::size_t i = 0; i < 3; ++i) {
+          clip.hmd_offset_m[static_cast<glm::length_t>(i)] = std::strtof(v[i].c_str(), nullptr);
+        }
       }
       continue;
     }

@@ -70,10 +70,15 @@ std::vector<PostureOutput> ClassifyClip(const Clip& clip, PostureMode mode) {
   HeadOnlyBodyFrame body;
   std::vector<PostureOutput> out;
   out.reserve(clip.frames.size());
+  // Like the solver, classify the head joint (skull base), not the headset point: a headset
+  // in front of the eyes dips and moves forward whenever the user looks down.
+  const bool to_joint = clip.head_joint_height_m > 0.0f;
+  const float h_m = to_joint ? clip.head_joint_height_m : clip.hmd_height_m;
   PostureOutput last{};
-  for (const ClipFrame& fr : clip.frames) {
+  for (ClipFrame fr : clip.frames) {
+    if (to_joint) fr.head_m -= fr.head_q * clip.hmd_offset_m;
     PostureOutput o = last;
-    if (!classifier.Run(body.Make(fr, clip.hmd_height_m, last.state), o)) o.confidence = 0.0f;
+    if (!classifier.Run(body.Make(fr, h_m, last.state), o)) o.confidence = 0.0f;
     out.push_back(o);
     last = o;
   }

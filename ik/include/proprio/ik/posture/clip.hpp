@@ -18,7 +18,7 @@ namespace proprio::ik::posture {
 struct ClipFrame {
   long frame = 0;
   double time_s = 0.0;
-  glm::vec3 head_m{0.0f};  // world (canonical: +Y up, floor y = 0)
+  glm::vec3 head_m{0.0f};  // the headset point, world (canonical: +Y up, floor y = 0)
   glm::quat head_q{1.0f, 0.0f, 0.0f, 0.0f};
   glm::vec3 left_hand_m{0.0f};
   glm::vec3 right_hand_m{0.0f};
@@ -26,6 +26,10 @@ struct ClipFrame {
 
 struct Clip {
   float hmd_height_m = 0.0f;  // from `# calib_hmd_height_m=`
+  // From `# calib_head_height_m=` (the head joint, skull base) and `# hmd_offset_m=`: the
+  // export puts the headset at head joint + R_head * offset. 0 / zero when absent.
+  float head_joint_height_m = 0.0f;
+  glm::vec3 hmd_offset_m{0.0f};
   std::vector<ClipFrame> frames;
 };
 
