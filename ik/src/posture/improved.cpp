@@ -14,6 +14,8 @@ constexpr float kMaxSpeedGap_s = 0.25f;
 // Frame intervals do not add up exactly (60 Hz is 16.67 ms); a hold that has lasted within
 // this of its time counts as done.
 constexpr float kHoldSlack_s = 1e-4f;
+// The warm-up averages at most this many samples (far longer than any filter's time).
+constexpr int kWarmUpCap = 1000;
 // A cue margin of 4 % of h (or of the enter speed) is full confidence.
 constexpr float kConfidenceScaleFrac = 0.04f;
 
@@ -86,7 +88,9 @@ void RunImproved(const ImprovedParams& prm, const PostureInput& in, ImprovedStat
   if (st.has_last) dt_s = static_cast<float>(in.t_ns - st.last_t_ns) * 1e-9f;
   if (st.has_last && dt_s > 0.0f && dt_s <= kMaxSpeedGap_s && world == st.last_was_world) {
     const glm::vec3 inst_mps = (head_m - st.last_head_m) / dt_s;
-    ++st.velocity_samples;
+    // Capped: past the warm-up only the time constant matters, and a count that never
+    // stops would overflow after months of uptime.
+    if (st.velocity_samples < kWarmUpCap) ++st.velocity_samples;
     const float warm = 1.0f / static_cast<float>(st.velocity_samples);
     const float alpha = std::max(dt_s / (prm.speed_tau_s + dt_s), warm);
     st.velocity_mps += alpha * (inst_mps - st.velocity_mps);
