@@ -33,10 +33,11 @@ float RunFor(PelvisHeadingFilter& f, float yaw_rad, float seconds, std::int64_t&
   return out.heading_rad;
 }
 
-// The paper's estimate: the plain gaze (no standing share).
+// The paper's estimate: the plain gaze (no standing share) plus the hands.
 HeadingParams Paper() {
   HeadingParams p;
   p.gaze_share = 1.0f;
+  p.hand_weight = 0.5f;
   return p;
 }
 

@@ -14,7 +14,10 @@ struct HeadingParams {
   float turn_threshold_rad = 0.2618f;  // 15 deg
   float settle_rad = 0.035f;           // a turn ends once within 2 deg of the estimate
   float turn_rate_radps = 4.0f;        // interpolation speed while turning
-  float hand_weight = 0.5f;            // weight of a hand far in front of the pelvis
+  // Weight of a hand far in front of the pelvis. The paper's term; 0 by default because on
+  // the 13 shared clips a hand reaching aside does not turn the hips (0.5: 7.76 cm MPJPE,
+  // 0.1: 7.64, 0: 7.54). The hands still turn the chest (BodySolverConfig::chest_twist_share).
+  float hand_weight = 0.0f;
   float hand_full_weight_m = 0.45f;    // forward distance (from the pelvis) of full weight
   // The gaze term is the gaze's yaw pulled towards a slow "anchor" (the gaze's yaw
   // low-passed over anchor_time_s): a standing user's hips follow only part of a look to
