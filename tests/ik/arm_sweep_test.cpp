@@ -27,6 +27,31 @@ TEST(ArmSweep, RelaxedWristMarkerElbowIsBehindAndInside) {
   EXPECT_NEAR(left.z, right.z, 1e-6f);
 }
 
+// The clavicle swings towards far reaches up or forward, never for a hanging arm: a
+// straight arm at the side keeps its shoulder still however the reach share flickers.
+TEST(ArmSweep, ClavicleMovesForForwardReachesNotForAHangingArm) {
+  const BodyDimensions body = MakeBodyDimensions(1.75f, 1.55f);
+  ArmSolver solver;
+  ArmInput in;
+  in.side = 1;
+  in.upper_chest_m = {0.0f, body.upper_chest_height_m, 0.0f};
+  in.body = &body;
+  const float reach = body.upper_arm_m + body.forearm_m;
+  const glm::vec3 rest{body.shoulder_half_width_m,
+                       body.neck_height_m - body.shoulder_drop_m, 0.0f};
+  ArmOutput out;
+  for (float share : {0.8f, 0.9f, 1.0f, 1.1f}) {
+    in.wrist_target_m = rest - glm::vec3(0.0f, share * reach, 0.0f);
+    in.forearm_dir = {0.0f, 1.0f, 0.0f};
+    ASSERT_TRUE(solver.Run(in, out));
+    EXPECT_LT(glm::length(out.shoulder_m - rest), 1e-4f) << "hanging arm, reach share " << share;
+  }
+  in.wrist_target_m = rest + glm::vec3(0.0f, 0.0f, -1.1f * reach);  // far forward
+  in.forearm_dir = {0.0f, 0.0f, 1.0f};
+  ASSERT_TRUE(solver.Run(in, out));
+  EXPECT_LT(out.shoulder_m.z, rest.z - 0.02f) << "the shoulder comes forward for a far reach";
+}
+
 TEST(ArmSweep, NoElbowFlipAlongAHorizontalArc) {
   const BodyDimensions body = MakeBodyDimensions(1.75f, 1.55f);
   ArmSolver solver;

@@ -35,9 +35,13 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
   glm::vec3 target = in.hand_valid ? in.wrist_target_m : shoulder - up * reach;
 
   // Clavicle: beyond `reach_start`, swing the shoulder about the clavicle pivot towards the hand.
+  // Only reaches up or forward move the clavicle: a hanging arm at full length must not
+  // shrug the shoulder down (and flicker as the reach share crosses the threshold).
   const float share = glm::length(target - shoulder) / reach;
-  if (in.hand_valid && share > p_.reach_start) {
-    const float k = std::clamp((share - p_.reach_start) / (1.2f - p_.reach_start), 0.0f, 1.0f);
+  const glm::vec3 reach_dir = SafeNormalize(target - shoulder, -up);
+  const float up_or_forward = std::clamp(glm::dot(reach_dir, up) + glm::dot(reach_dir, -back), 0.0f, 1.0f);
+  if (in.hand_valid && share > p_.reach_start && up_or_forward > 0.0f) {
+    const float k = up_or_forward * std::clamp((share - p_.reach_start) / (1.2f - p_.reach_start), 0.0f, 1.0f);
     const glm::vec3 arm = shoulder - out.clavicle_m;
     const glm::vec3 axis = glm::cross(arm, target - out.clavicle_m);
     if (glm::length(axis) > 1e-6f) {

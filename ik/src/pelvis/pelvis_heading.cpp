@@ -22,6 +22,7 @@ bool PelvisHeadingFilter::Validate(const HeadingInput& in) const noexcept {
 void PelvisHeadingFilter::Reset(float heading_rad) noexcept {
   heading_rad_ = WrapPi(heading_rad);
   anchor_rad_ = heading_rad_;
+  smooth_rad_ = heading_rad_;
   turning_ = false;
   has_state_ = true;
   last_t_ns_ = 0;
@@ -76,7 +77,11 @@ bool PelvisHeadingFilter::Run(const HeadingInput& in, HeadingOutput& out) noexce
     const float a = p_.anchor_time_s > 0.0f ? dt_s / (p_.anchor_time_s + dt_s) : 1.0f;
     anchor_rad_ = WrapPi(anchor_rad_ + a * WrapPi(gaze_yaw - anchor_rad_));
   }
-  out.heading_rad = heading_rad_;
+  // The published heading eases after the internal one, so a turn's start and end do not
+  // jerk the pelvis (a velocity step becomes a ramp).
+  const float a = p_.output_smoothing_s > 0.0f ? dt_s / (p_.output_smoothing_s + dt_s) : 1.0f;
+  smooth_rad_ = WrapPi(smooth_rad_ + a * WrapPi(heading_rad_ - smooth_rad_));
+  out.heading_rad = smooth_rad_;
   out.estimate_rad = est;
   out.turning = turning_;
   return true;

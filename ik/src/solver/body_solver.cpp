@@ -157,8 +157,20 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   pin.heading_rad = heading;
   pin.standing_pelvis_height_m = b.pelvis_height_m;
   pin.trunk_length_m = trunk;
-  pin.posture = posture_.state;
-  pin.posture_confidence = posture_.confidence;
+  // The classifier's crouch/lean call scales the hips' back shift; eased in and out so a
+  // state change does not snap the pelvis (jitter).
+  {
+    const float target = posture_.state == Posture::crouch ? posture_.confidence
+                         : posture_.state == Posture::lean ? -posture_.confidence
+                                                           : 0.0f;
+    const float dt_s = has_last_ && in.t_ns > last_t_ns_
+                           ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
+                           : 0.0f;
+    posture_bias_ = has_last_ ? posture_bias_ + (dt_s / (cfg_.posture_bias_smoothing_s + dt_s)) * (target - posture_bias_)
+                              : target;
+  }
+  pin.posture = posture_bias_ >= 0.0f ? Posture::crouch : Posture::lean;
+  pin.posture_confidence = std::fabs(posture_bias_);
   const PelvisOutput po = PlacePelvis(cfg_.pelvis, pin);
 
   // 6. Spine: FABRIK hips -> neck with bend limits; the head is exact by construction.
@@ -188,8 +200,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   const float head_yaw_off = WrapPi(HeadingOf(q_head) - heading);
   float hands_yaw_off = 0.0f;
   if (hand_ok[0] && hand_ok[1]) {
+    // Faded in as the hands' midpoint comes forward (5 -> 20 cm), so the chest never snaps.
     const glm::vec3 mid = Flat(0.5f * (wrist[0] + wrist[1]) - pelvis);
-    if (glm::dot(mid, fwd) > 0.1f) hands_yaw_off = WrapPi(std::atan2(-mid.x, -mid.z) - heading);
+    const float w = std::clamp((glm::dot(mid, fwd) - 0.05f) / 0.15f, 0.0f, 1.0f);
+    if (w > 0.0f) hands_yaw_off = w * WrapPi(std::atan2(-mid.x, -mid.z) - heading);
   }
   const float chest_yaw = heading + std::clamp(cfg_.chest_twist_share * (head_yaw_off + hands_yaw_off), -0.6f, 0.6f);
   const glm::quat q_chest = BoneOrientation(HeadingRotation(chest_yaw), up, spine_m_[4] - spine_m_[2]);

@@ -37,6 +37,7 @@ struct BodySolverConfig {
   // counts as fully bent (0) and fully upright (1). An upright body stands over its pelvis.
   float upright_cos_lo = 0.82f;  // ~35 deg
   float upright_cos_hi = 0.97f;  // ~14 deg
+  float posture_bias_smoothing_s = 0.3f;  // easing of the posture state's effect on the pelvis
   TeleportParams teleport{};
 };
 
@@ -80,6 +81,7 @@ class BodySolver {
   glm::vec3 last_pelvis_m_{0.0f};
   glm::vec3 last_neck_m_{0.0f};
   glm::vec3 neck_velocity_mps_{0.0f};
+  float posture_bias_ = 0.0f;  // eased crouch (+) / lean (-) confidence fed to the pelvis
   std::int64_t last_t_ns_ = 0;
   PostureOutput posture_{};
   Locomotion locomotion_{};  // teleport arc and accumulated world offset (persists)

@@ -27,6 +27,7 @@ struct HeadingParams {
   float anchor_time_s = 8.0f;          // how slowly the anchor follows the heading
   float walk_share_from_mps = 0.3f;    // travel speed where the share starts rising to 1
   float walk_share_full_mps = 0.6f;    // travel speed of the full (paper) gaze share
+  float output_smoothing_s = 0.1f;     // easing of the published heading (0 = none)
 };
 
 struct HeadingInput {
@@ -60,6 +61,7 @@ class PelvisHeadingFilter {
   HeadingParams p_;
   float heading_rad_ = 0.0f;
   float anchor_rad_ = 0.0f;  // slow follower of the gaze's yaw (see gaze_share)
+  float smooth_rad_ = 0.0f;  // the published, eased heading
   std::int64_t last_t_ns_ = 0;
   bool turning_ = false;
   bool has_state_ = false;
