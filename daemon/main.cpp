@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   double rate_hz = 0, seconds = 0, speed = 1.0;
   std::uint64_t seed = 0;
   bool deterministic = false, left_index = false;
+  double fake_controller_rate = 0, solver_window = 0.5;
   float height_m = 1.75f;
   app.add_option("--config,-c", config_path, "TOML configuration file");
   app.add_option("--check-config", check_config_path, "Check a configuration file and exit (0 ok, 2 errors)");
@@ -65,7 +66,13 @@ int main(int argc, char** argv) {
   app.add_option("--speed", speed, "Real-time factor of the fake motion");
   app.add_option("--height", height_m, "Height of the fake person in metres");
   app.add_flag("--left-index", left_index, "Fake left hand as an Index controller instead of a PS Move");
+  app.add_option("--fake-controller-rate", fake_controller_rate,
+                 "IMU rate of the fake Index controllers in Hz (default: the captured 249 Hz; 1000 with "
+                 "--left-index gives 3 devices x 1 kHz)");
   app.add_option("--rate", rate_hz, "Solver and publish rate in Hz (default 500)");
+  app.add_option("--solver-window", solver_window,
+                 "Fraction of a period before its due time in which new device data publishes at once "
+                 "(0 strictly periodic .. 1; default 0.5)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--shm", shm_name, "Shared-memory segment name (default proprio)");
   app.add_option("--seconds", seconds, "Stop after this many seconds");
   app.add_option("--state-dir", state_dir, "Where gyro biases are kept (default from the config file)");
@@ -90,12 +97,12 @@ int main(int argc, char** argv) {
 
   proprio::daemon::RuntimeOptions options;
   fake = fake || !replay.empty() || config.fake.enabled;
-  if (!fake) {
-    std::fprintf(stderr,
-                 "propriod: hardware mode is not wired into the pipeline yet; run with --fake "
-                 "(see README 'Status')\n");
-    return 2;
-  }
+  options.fake = fake;
+  options.devices = config.devices;
+  options.realtime = config.solver.realtime;
+  options.realtime_priority = config.solver.realtime_priority;
+  options.fake_controller_rate_hz = fake_controller_rate;
+  options.solver_window = solver_window;
   options.scenario = !fake_scenario.empty() ? fake_scenario
                      : !config.fake.scenario.empty() ? config.fake.scenario
                                                      : "demo";
@@ -178,12 +185,34 @@ int main(int argc, char** argv) {
                           {"frames", st.frames},
                           {"rate_hz", options.rate_hz},
                           {"uptime_s", static_cast<double>(proprio::monotonic_now_ns() - started_ns) * 1e-9},
-                          {"source", options.replay_path.empty() ? "fake:" + options.scenario : options.replay_path},
+                          {"source", !options.fake ? std::string("devices")
+                                     : options.replay_path.empty() ? "fake:" + options.scenario : options.replay_path},
                           {"height_m", st.height_m},
                           {"arm_span_m", st.arm_span_m},
                           {"posture", kPosture[st.posture & 3u]},
+                          {"frame_flags", st.frame_flags},
+                          {"devices_running", st.devices_running},
+                          {"latency_p50_us", static_cast<double>(st.latency_p50_ns) * 1e-3},
+                          {"latency_p99_us", static_cast<double>(st.latency_p99_ns) * 1e-3},
+                          {"latency_frames", st.latency_frames},
+                          {"frames_on_doorbell", st.frames_on_doorbell},
+                          {"frames_on_due", st.frames_on_due},
                           {"devices", devices}};
   });
+  if (fake) {
+    // Tests pull a fake device out of a running daemon: {"cmd":"fake","action":"unplug"|"replug",
+    // "device":"head"|"left"|"right"} (what udev would report for a real cable).
+    control.on("fake", [&](const nlohmann::json& request) {
+      const std::string action = request.value("action", "");
+      const std::string device = request.value("device", "");
+      if (action != "unplug" && action != "replug") {
+        return proprio::daemon::control_error("fake: action must be \"unplug\" or \"replug\"");
+      }
+      std::string why;
+      if (!runtime->set_fake_plugged(device, action == "replug", why)) return proprio::daemon::control_error(why);
+      return nlohmann::json{{"ok", true}, {"device", device}, {"action", action}};
+    });
+  }
   {
     auto control_options = proprio::daemon::control_server_options(config.control, error);
     if (!control_socket.empty() && control_options) control_options->socket_path = control_socket;
@@ -200,9 +229,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "propriod: restored the gyro bias of %zu devices from %s\n",
                    runtime->biases_restored(), options.state_dir.c_str());
     }
-    std::fprintf(stderr, "propriod: publishing /dev/shm/%s at %.0f Hz from fake devices (%s)\n",
-                 options.shm.name.c_str(), options.rate_hz,
-                 options.replay_path.empty() ? options.scenario.c_str() : options.replay_path.c_str());
+    if (options.fake) {
+      std::fprintf(stderr, "propriod: publishing /dev/shm/%s at %.0f Hz from fake devices (%s)\n",
+                   options.shm.name.c_str(), options.rate_hz,
+                   options.replay_path.empty() ? options.scenario.c_str() : options.replay_path.c_str());
+    } else {
+      std::fprintf(stderr, "propriod: publishing /dev/shm/%s at %.0f Hz from %zu device(s)\n",
+                   options.shm.name.c_str(), options.rate_hz, runtime->status().devices_running);
+    }
   };
   hooks.on_tick = [&] { watchdog.tick(proprio::monotonic_now_ns()); };
   const int rc = runtime->run(stop, hooks);

@@ -13,14 +13,23 @@
 #include <thread>
 
 #include "proprio/core/clock.hpp"
+#include "proprio/daemon/device_hub.hpp"
 #include "proprio/daemon/device_pipeline.hpp"
+#include "proprio/daemon/doorbell.hpp"
+#include "proprio/daemon/fake_devices.hpp"
 #include "proprio/daemon/frame_builder.hpp"
+#include "proprio/daemon/latency_histogram.hpp"
 #include "proprio/daemon/mailbox.hpp"
+#include "proprio/daemon/pose_inference.hpp"
+#include "proprio/daemon/realtime.hpp"
+#include "proprio/daemon/solver_schedule.hpp"
 #include "proprio/drivers/device_session.hpp"
+#include "proprio/drivers/device_table.hpp"
 #include "proprio/drivers/fake/bvh_motion.hpp"
 #include "proprio/drivers/fake/fake_rig.hpp"
 #include "proprio/drivers/fake/scenarios.hpp"
 #include "proprio/fusion/bias_store.hpp"
+#include "proprio/fusion/body_models.hpp"
 #include "proprio/ik/body_solver.hpp"
 #include "proprio/ik/io/sparse_csv.hpp"
 
@@ -33,12 +42,6 @@ namespace fake = drivers::fake;
 
 constexpr std::array<DeviceRole, 3> kRoles{DeviceRole::head, DeviceRole::left_hand, DeviceRole::right_hand};
 constexpr std::size_t kPendingSamples = 64;
-
-struct TrackedSample {
-  Pose T_world_device{};
-  std::int64_t t_ns = 0;
-  std::int64_t source_frame = -1;
-};
 
 // Receives what a session decodes. Samples newer than the horizon wait in a small ring so
 // a deterministic replay never lets the solver see the future.
@@ -109,8 +112,11 @@ ik::TrackedPose tracked(const DeviceState* s) {
   ik::TrackedPose t;
   if (!s) return t;
   t.pose = s->T_world_device;
-  t.valid = (s->status & PROPRIO_SHM_DEV_CONNECTED) && (s->samples > 0 || (s->status & PROPRIO_SHM_DEV_POSITION_TRACKED));
-  t.position_inferred = (s->status & PROPRIO_SHM_DEV_POSITION_TRACKED) == 0;
+  const bool connected = (s->status & PROPRIO_SHM_DEV_CONNECTED) != 0;
+  // A lost or IMU-only device counts once the neck/arm model has placed it (pose_inference).
+  t.valid = (connected && (s->samples > 0 || (s->status & PROPRIO_SHM_DEV_POSITION_TRACKED))) ||
+            (s->status & PROPRIO_SHM_DEV_POSITION_INFERRED) != 0;
+  t.position_inferred = !connected || (s->status & PROPRIO_SHM_DEV_POSITION_TRACKED) == 0;
   return t;
 }
 
@@ -146,6 +152,22 @@ struct Runtime::Impl {
   std::size_t biases_restored = 0;
   Mailbox<Runtime::Status> status;
   std::thread tracking_thread;
+  // Real time (fake or real devices): the hotplug layer and its readers ring `doorbell`.
+  Doorbell doorbell;
+  std::unique_ptr<FakeDevices> fake_devices;
+  std::unique_ptr<DeviceHub> hub;
+  std::array<drivers::DeviceIdentity, 3> hub_identities{};
+  std::uint64_t seen_topology = UINT64_MAX;
+  std::array<const Mailbox<DeviceState>*, 3> boxes{};  // the newest state of head, left, right
+  std::array<DeviceState, 3> work{};                   // this tick's copies, positions inferred
+  fusion::BodyLengths lengths;
+  glm::vec3 default_neck_pivot_m{0.0f};
+  LatencyHistogram latency;
+  std::int64_t last_p50_ns = 0;
+  std::atomic<std::uint64_t> frames_on_doorbell{0};  // published as fresh data arrived
+  std::atomic<std::uint64_t> frames_on_due{0};       // published at the due time (nothing new)
+  std::int64_t last_p99_ns = 0;
+
 
   explicit Impl(const ik::BodySolverConfig& cfg) : solver(cfg) {}
 
@@ -153,8 +175,11 @@ struct Runtime::Impl {
     TopologyInput in;
     in.body = &solver.dimensions();
     in.calibration = body.calibration;
-    for (std::size_t i = 0; i < devices.size(); ++i) in.devices[i] = &devices[i].identity;
-    in.fake = true;
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      if (hub) in.devices[i] = hub_identities[i].name.empty() ? nullptr : &hub_identities[i];
+      else in.devices[i] = &devices[i].identity;
+    }
+    in.fake = options.fake;
     build_topology(in, topology);
     writer->set_topology(topology);
   }
@@ -164,14 +189,30 @@ struct Runtime::Impl {
     ik::BodyInput in;
     std::int64_t newest = 0;
     std::int64_t source_frame = -1;
+    if (hub && hub->topology_version() != seen_topology) {
+      seen_topology = hub->topology_version();  // a role got another device: name it in the ring
+      hub_identities = hub->identities();
+      publish_topology();
+    }
+    std::int64_t newest_read_ns = 0;
     for (std::size_t i = 0; i < devices.size(); ++i) {
-      if (devices[i].state.load(states[i])) have_state[i] = true;
+      if (boxes[i]->load(states[i])) have_state[i] = true;
       if (have_state[i]) {
         newest = std::max(newest, states[i].sample_time_ns);
         source_frame = std::max(source_frame, states[i].source_frame);
+        newest_read_ns = std::max(newest_read_ns, states[i].report_read_ns);
       }
+      work[i] = states[i];
     }
-    const auto state = [&](std::size_t i) { return have_state[i] ? &states[i] : nullptr; };
+    // Untracked or lost devices: neck model for the head, arm model for the hands.
+    InferenceResult inferred;
+    InferPositionsJob infer;
+    infer.lengths = &lengths;
+    infer.default_neck_pivot_world_m = default_neck_pivot_m;
+    for (std::size_t i = 0; i < devices.size(); ++i) infer.devices[i] = have_state[i] ? &work[i] : nullptr;
+    infer.result = &inferred;
+    infer.Run();
+    const auto state = [&](std::size_t i) { return have_state[i] ? &work[i] : nullptr; };
     in.t_ns = t_ns;
     in.head = tracked(state(0));
     in.left_hand = tracked(state(1));
@@ -197,12 +238,13 @@ struct Runtime::Impl {
     for (std::size_t i = 0; i < devices.size(); ++i) fi.devices[i] = state(i);
     fi.sample_time_ns = newest;
     fi.publish_time_ns = publish_ns;
-    fi.frame_flags = PROPRIO_SHM_FRAME_FAKE_DEVICES;
+    fi.frame_flags = (options.fake ? PROPRIO_SHM_FRAME_FAKE_DEVICES : 0u) | inferred.frame_flags;
     if (!in.left_hand.valid || in.left_hand.position_inferred) fi.frame_flags |= PROPRIO_SHM_FRAME_LEFT_DEGRADED;
     if (!in.right_hand.valid || in.right_hand.position_inferred) fi.frame_flags |= PROPRIO_SHM_FRAME_RIGHT_DEGRADED;
     fi.source_frame = source_frame;
     build_frame(fi, frame);
     writer->publish(frame);
+    if (newest_read_ns > 0) latency.record(monotonic_now_ns() - newest_read_ns);
     writer->heartbeat(publish_ns);
     Runtime::Status st;
     st.frames = writer->frames_published();
@@ -211,6 +253,17 @@ struct Runtime::Impl {
     st.arm_span_m = body.calibration.arm_span_m;
     st.posture = static_cast<std::uint32_t>(body.posture);
     for (std::size_t i = 0; i < st.device_status.size(); ++i) st.device_status[i] = frame.devices[i].status;
+    st.frame_flags = frame.frame_flags;
+    st.latency_frames = latency.count();
+    if ((st.frames & 63u) == 0 || st.frames < 64) {  // a percentile walk every 64 frames is plenty
+      last_p50_ns = latency.quantile_ns(0.50);
+      last_p99_ns = latency.quantile_ns(0.99);
+    }
+    st.latency_p50_ns = last_p50_ns;
+    st.latency_p99_ns = last_p99_ns;
+    st.devices_running = hub ? hub->running() : devices.size();
+    st.frames_on_doorbell = frames_on_doorbell.load(std::memory_order_relaxed);
+    st.frames_on_due = frames_on_due.load(std::memory_order_relaxed);
     status.store(st);
   }
 
@@ -218,29 +271,6 @@ struct Runtime::Impl {
     if (!record || clip_frame <= last_recorded_frame) return;
     ik::io::WriteJointRow(record, static_cast<int>(clip_frame), time_s, body, solver.diagnostics());
     last_recorded_frame = clip_frame;
-  }
-
-  void device_loop(DeviceSlot& d) {
-    std::uint64_t seen_tracking = 0;
-    while (!threads_stop.load(std::memory_order_relaxed)) {
-      if (d.tracking.version() != seen_tracking) {
-        TrackedSample t;
-        if (d.tracking.load(t)) d.pipeline->feed_tracking(t.T_world_device, t.t_ns, t.source_frame);
-        seen_tracking = d.tracking.version();
-      }
-      const drivers::SessionState st = d.session->pump(monotonic_now_ns(), 20, *d.sink);
-      if (st == drivers::SessionState::running) {
-        d.state.store(d.pipeline->state());
-        continue;
-      }
-      // Unplugged or failed: say so in the ring at once, then retry the start-up.
-      d.pipeline->set_connected(false);
-      d.state.store(d.pipeline->state());
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (!d.fake || d.fake->plugged()) {
-        if (d.session->start(monotonic_now_ns())) d.pipeline->set_connected(true);
-      }
-    }
   }
 
   void tracking_loop(std::int64_t start_ns) {
@@ -254,7 +284,7 @@ struct Runtime::Impl {
       fake::BodyTruth truth;
       const std::int64_t source_frame = rig->motion().sample(motion_ns, truth) ? truth.source_frame : -1;
       for (std::size_t i = 0; i < devices.size(); ++i) {
-        if (poses[i].valid) devices[i].tracking.store({poses[i].T_world_device, host_ns, source_frame});
+        if (poses[i].valid) hub->tracking(i).store({poses[i].T_world_device, host_ns, source_frame});
       }
     }
   }
@@ -264,7 +294,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
   std::unique_ptr<fake::MotionSource> motion;
   const fake::BvhMotionSource* clip = nullptr;
   fake::BvhReplayOptions replay_options;
-  if (!options.replay_path.empty()) {
+  if (options.fake && !options.replay_path.empty()) {
     auto bvh = fake::BvhMotionSource::load(options.replay_path, error, replay_options);
     if (!bvh) {
       error = options.replay_path + ": " + error;
@@ -272,7 +302,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
     }
     clip = bvh.get();
     motion = std::move(bvh);
-  } else {
+  } else if (options.fake) {
     motion = fake::make_scenario(options.scenario, options.user_height_m, error);
     if (!motion) return nullptr;
   }
@@ -291,32 +321,8 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
   m.options = options;
   m.clip = clip;
   m.clip_start_ns = replay_options.tpose_hold_ns + replay_options.tpose_blend_ns;
-
-  fake::FakeRigOptions rig_options;
-  rig_options.seed = options.seed;
-  rig_options.speed = options.deterministic ? 0.0 : options.speed;
-  rig_options.left_psmove = options.left_psmove;
-  m.rig = std::make_unique<fake::FakeRig>(std::move(motion), rig_options);
-
-  for (std::size_t i = 0; i < kRoles.size(); ++i) {
-    const fake::FakeDeviceSpec* spec = m.rig->device(kRoles[i]);
-    DeviceSlot& d = m.devices[i];
-    d.identity = spec->identity;
-    auto transport = m.rig->open(kRoles[i]);
-    d.fake = transport.get();
-    d.session = std::make_unique<drivers::DeviceSession>(std::move(transport));
-    DevicePipelineConfig pc;
-    pc.role = kRoles[i];
-    pc.T_device_imu = spec->model.T_device_imu;
-    pc.use_magnetometer = spec->model.has_mag;
-    pc.fake = true;
-    d.pipeline = std::make_unique<DevicePipeline>(pc);
-    d.sink = std::make_unique<PipelineSink>(*d.pipeline, d.fake, options.deterministic);
-    if (!d.session->start(options.deterministic ? 0 : monotonic_now_ns())) {
-      error = d.identity.product + " did not start: " + d.session->reason();
-      return nullptr;
-    }
-  }
+  m.lengths = fusion::BodyLengths::from_height(options.user_height_m);
+  m.default_neck_pivot_m = glm::vec3(0.0f, m.lengths.eye_height_m - m.lengths.neck_to_eye_up_m, 0.0f);
 
   if (!options.state_dir.empty()) {
     // systemd's StateDirectory= creates it for the service; by hand, create the last level.
@@ -329,11 +335,67 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
     if (::access(m.bias_path.c_str(), F_OK) == 0 && !m.biases.load(m.bias_path, &bias_error)) {
       std::fprintf(stderr, "propriod: ignoring %s: %s\n", m.bias_path.c_str(), bias_error.c_str());
     }
-    for (auto& d : m.devices) {
+  }
+
+  if (options.fake) {
+    fake::FakeRigOptions rig_options;
+    rig_options.seed = options.seed;
+    rig_options.speed = options.deterministic ? 0.0 : options.speed;
+    rig_options.left_psmove = options.left_psmove;
+    rig_options.controller_rate_hz = options.fake_controller_rate_hz;
+    m.rig = std::make_unique<fake::FakeRig>(std::move(motion), rig_options);
+  }
+
+  if (options.fake && options.deterministic) {
+    // One thread, motion time: the sessions are stepped directly (no hotplug layer).
+    for (std::size_t i = 0; i < kRoles.size(); ++i) {
+      const fake::FakeDeviceSpec* spec = m.rig->device(kRoles[i]);
+      DeviceSlot& d = m.devices[i];
+      d.identity = spec->identity;
+      auto transport = m.rig->open(kRoles[i]);
+      d.fake = transport.get();
+      d.session = std::make_unique<drivers::DeviceSession>(std::move(transport));
+      DevicePipelineConfig pc;
+      pc.role = kRoles[i];
+      pc.T_device_imu = spec->model.T_device_imu;
+      pc.use_magnetometer = spec->model.has_mag;
+      pc.fake = true;
+      d.pipeline = std::make_unique<DevicePipeline>(pc);
+      d.sink = std::make_unique<PipelineSink>(*d.pipeline, d.fake, options.deterministic);
+      if (!d.session->start(0)) {
+        error = d.identity.product + " did not start: " + d.session->reason();
+        return nullptr;
+      }
       if (const auto entry = m.biases.find(d.identity.serial)) {
         d.pipeline->restore_bias(entry->bias_radps, entry->sigma_radps);
         ++m.biases_restored;
       }
+      m.boxes[i] = &d.state;
+    }
+  } else {
+    // Real time: fake or real devices through the same hotplug manager and reader threads.
+    DeviceHubOptions ho;
+    ho.fake = options.fake;
+    ho.real_devices = !options.fake;
+    ho.filter = options.devices;
+    ho.biases = &m.biases;
+    ho.realtime = options.realtime;
+    ho.realtime_priority = options.realtime_priority;
+    ho.log = [](std::string_view line) {
+      std::fprintf(stderr, "propriod: %.*s\n", static_cast<int>(line.size()), line.data());
+    };
+    if (options.fake) {
+      m.fake_devices = std::make_unique<FakeDevices>(*m.rig);
+      ho.factory = m.fake_devices->factory();
+      FakeDevices* fd = m.fake_devices.get();
+      ho.pipeline_config = [fd](const drivers::DeviceIdentity& id) { return fd->pipeline_config(id); };
+    } else {
+      ho.factory = drivers::hidapi_transport_factory();
+    }
+    m.hub = std::make_unique<DeviceHub>(std::move(ho), m.doorbell);
+    for (std::size_t i = 0; i < kRoles.size(); ++i) {
+      m.boxes[i] = &m.hub->state(i);
+      if (m.fake_devices) m.devices[i].identity = m.fake_devices->identity(i);
     }
   }
 
@@ -358,15 +420,18 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
 Runtime::~Runtime() {
   if (!impl_) return;
   impl_->threads_stop = true;
-  for (auto& d : impl_->devices) {
-    if (d.thread.joinable()) d.thread.join();
-  }
+  if (impl_->hub) impl_->hub->stop();
   if (impl_->tracking_thread.joinable()) impl_->tracking_thread.join();
   if (!impl_->bias_path.empty()) {
     // Keep what every device's filter learned for its next start.
-    for (auto& d : impl_->devices) {
-      const auto& f = d.pipeline->filter();
-      impl_->biases.put(d.identity.serial, {f.bias_radps(), f.bias_sigma_radps()});
+    if (impl_->hub) {
+      impl_->hub->collect_biases(impl_->biases);
+    } else {
+      for (auto& d : impl_->devices) {
+        if (!d.pipeline) continue;
+        const auto& f = d.pipeline->filter();
+        impl_->biases.put(d.identity.serial, {f.bias_radps(), f.bias_sigma_radps()});
+      }
     }
     std::string bias_error;
     if (!impl_->biases.save(impl_->bias_path, &bias_error)) {
@@ -381,7 +446,37 @@ std::uint64_t Runtime::frames_published() const noexcept {
   return status().frames;
 }
 
-std::size_t Runtime::biases_restored() const noexcept { return impl_ ? impl_->biases_restored : 0; }
+std::size_t Runtime::biases_restored() const noexcept {
+  if (!impl_) return 0;
+  return impl_->hub ? impl_->hub->biases_restored() : impl_->biases_restored;
+}
+
+std::vector<DeviceInfo> Runtime::devices() const {
+  if (!impl_) return {};
+  if (impl_->hub) return impl_->hub->devices();
+  std::vector<DeviceInfo> out;
+  for (std::size_t i = 0; i < impl_->devices.size(); ++i) {
+    const DeviceSlot& d = impl_->devices[i];
+    DeviceInfo info;
+    info.slot = static_cast<int>(i);
+    info.name = d.identity.name;
+    info.product = d.identity.product;
+    info.serial = d.identity.serial;
+    info.path = d.identity.path;
+    info.role = drivers::role_name(kRoles[i]);
+    info.state = "running";  // deterministic: stepped on the solver thread, no counters shared
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+bool Runtime::set_fake_plugged(std::string_view device, bool plugged, std::string& error) {
+  if (!impl_ || !impl_->fake_devices) {
+    error = "only a real-time fake run (propriod --fake) has fake devices to unplug";
+    return false;
+  }
+  return impl_->fake_devices->set_plugged(device, plugged, *impl_->hub, error);
+}
 
 Runtime::Status Runtime::status() const noexcept {
   Status s;
@@ -446,27 +541,47 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
     return 0;
   }
 
-  // Real time: one reader thread per device, one tracking thread, the solver here.
-  for (auto& d : m.devices) d.thread = std::thread([&m, &d] { m.device_loop(d); });
-  m.tracking_thread = std::thread([&m, start_ns] { m.tracking_loop(start_ns); });
+  // Real time: the device layer's threads, the fake tracking feed, the solver here.
+  if (m.fake_devices) m.fake_devices->plug_all(*m.hub);
+  std::string warning;
+  m.hub->start(warning);  // real devices: enumerated and started before READY
+  if (!warning.empty()) std::fprintf(stderr, "propriod: %s\n", warning.c_str());
+  if (!m.options.fake && m.hub->running() == 0) {
+    std::fprintf(stderr, "propriod: waiting for a headset (no supported device found; see `proprio devices`)\n");
+  }
+  if (m.rig) m.tracking_thread = std::thread([&m, start_ns] { m.tracking_loop(start_ns); });
+  if (m.options.realtime) {
+    std::string rt_error;
+    if (!make_thread_realtime(m.options.realtime_priority, rt_error)) {
+      std::fprintf(stderr, "propriod: solver thread: %s; running with normal priority\n", rt_error.c_str());
+    }
+  }
   if (hooks.on_ready) hooks.on_ready();
-  std::int64_t next = start_ns;
   std::int64_t next_hook = start_ns;
   // A replayed clip ends; keep publishing its last pose briefly, then stop like a finished file.
-  const fake::MotionSource& motion = m.rig->motion();
   const double speed = m.options.speed > 0 ? m.options.speed : 1.0;
   const std::int64_t motion_end_ns =
-      motion.loops() ? INT64_MAX
-                     : start_ns + static_cast<std::int64_t>(static_cast<double>(motion.duration_ns()) / speed) +
-                           500 * kNsPerMs;
-  while (!stop.load(std::memory_order_relaxed) && next < motion_end_ns) {
-    next += period_ns;
-    const std::int64_t now = monotonic_now_ns();
-    if (next < now - 10 * period_ns) next = now;  // fell far behind (suspend, debugger): skip
-    sleep_until_ns(next);
-    if (next - start_ns > limit_ns) break;
+      !m.rig || m.rig->motion().loops()
+          ? INT64_MAX
+          : start_ns + static_cast<std::int64_t>(static_cast<double>(m.rig->motion().duration_ns()) / speed) +
+                500 * kNsPerMs;
+  // One frame per period on a fixed grid; inside the second half of each period the first
+  // doorbell ring (a device stored a new state) publishes at once, else the due time does.
+  SolverSchedule schedule(start_ns, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
+  while (!stop.load(std::memory_order_relaxed) && schedule.due_ns() < motion_end_ns) {
+    if (schedule.due_ns() - start_ns > limit_ns) break;
+    bool rung = false;
+    if (schedule.window_open_ns() >= schedule.due_ns()) {
+      sleep_until_ns(schedule.due_ns());  // --solver-window 0: strictly periodic
+    } else {
+      // Readers ring only from the window's opening on, so one wake-up per frame.
+      m.doorbell.arm(schedule.window_open_ns());
+      rung = m.doorbell.wait(m.doorbell.seq(), schedule.due_ns());
+    }
+    (rung ? m.frames_on_doorbell : m.frames_on_due).fetch_add(1, std::memory_order_relaxed);
     const std::int64_t t = monotonic_now_ns();
     m.solve_and_publish(t, t);
+    schedule.advance(t);
     if (m.clip) {
       const std::int64_t sf = m.frame.source_frame == UINT64_MAX ? -1 : static_cast<std::int64_t>(m.frame.source_frame);
       if (sf >= 0) m.record_row(sf, static_cast<double>(sf) / m.clip->fps());

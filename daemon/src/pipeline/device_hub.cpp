@@ -143,8 +143,8 @@ void DeviceHub::start(std::string& warning) {
       posted.swap(posted_);
     }
     for (auto& p : posted) {
-      if (p.add) manager_->add(p.identity, p.key, now);
-      else manager_->remove_path(p.identity.path, now);
+      if (p.add && !filtered(p.identity, p.key)) manager_->add(p.identity, p.key, now);
+      if (!p.add) manager_->remove_path(p.identity.path, now);
     }
   }
   sync(now);
@@ -245,7 +245,7 @@ void DeviceHub::reader_loop(Reader& r) {
       r.pipeline->set_connected(true);
       r.sink.pipeline = r.pipeline.get();
       r.state.store(r.pipeline->state());
-      doorbell_.ring();
+      doorbell_.ring(monotonic_now_ns());
     }
     bool changed = false;
     if (r.tracking.version() != seen_tracking) {
@@ -263,14 +263,14 @@ void DeviceHub::reader_loop(Reader& r) {
       if (changed || r.sink.reports != before) {
         r.pipeline->count_rejected(stats.rejected);
         r.state.store(r.pipeline->state());
-        doorbell_.ring();
+        doorbell_.ring(monotonic_now_ns());
       }
       continue;
     }
     // Unplugged, failed or stalled: say so in the ring now, then hand it back.
     r.pipeline->set_connected(false);
     r.state.store(r.pipeline->state());
-    doorbell_.ring();
+    doorbell_.ring(monotonic_now_ns());
     r.ended_offer = offer;
     r.held.store(0, std::memory_order_seq_cst);
     r.ended.store(true, std::memory_order_release);
@@ -316,16 +316,19 @@ void DeviceHub::handle_udev(const drivers::HotplugEvent& event, std::int64_t now
   if (device.entry != nullptr && !device.entry->parser.empty()) {
     const drivers::DeviceIdentity identity = drivers::make_identity(device);
     const std::string key = drivers::stable_key(device.info);
-    if (!options_.filter.accepts(identity)) {
-      if (std::find(ignored_keys_.begin(), ignored_keys_.end(), key) == ignored_keys_.end()) {
-        ignored_keys_.push_back(key);
-        log("ignoring " + identity.product + " (" + devnode + "): excluded by [devices] in the configuration");
-      }
-      return;
-    }
+    if (filtered(identity, key)) return;
     revoke_slots([&](const drivers::DeviceSlot& s) { return s.key == key; });
   }
   manager_->handle(event, now_ns);
+}
+
+bool DeviceHub::filtered(const drivers::DeviceIdentity& identity, const std::string& key) {
+  if (options_.filter.accepts(identity)) return false;
+  if (std::find(ignored_keys_.begin(), ignored_keys_.end(), key) == ignored_keys_.end()) {
+    ignored_keys_.push_back(key);
+    log("ignoring " + identity.product + " (" + identity.path + "): excluded by [devices] in the configuration");
+  }
+  return true;
 }
 
 int DeviceHub::assign_role(const drivers::DeviceSlot& slot) {
@@ -462,6 +465,7 @@ void DeviceHub::hotplug_loop() {
       posted.swap(posted_);
     }
     for (auto& p : posted) {
+      if (p.add && filtered(p.identity, p.key)) continue;
       if (p.add) {
         revoke_slots([&](const drivers::DeviceSlot& s) { return s.key == p.key; });
         manager_->add(p.identity, p.key, now);

@@ -56,7 +56,7 @@ struct DeviceInfo {
 struct DeviceHubOptions {
   drivers::HotplugManager::TransportFactory factory;  // hidapi, or the fake devices
   bool real_devices = true;   // enumerate hidraw and follow the udev monitor
-  DeviceFilter filter;        // [devices] use/ignore, applied to real devices
+  DeviceFilter filter;        // [devices] use/ignore, applied to every device added
   bool fake = false;          // pipelines flag their devices PROPRIO_SHM_DEV_FAKE
   int read_timeout_ms = 10;   // a reader's blocking read; bounds a revocation
   drivers::HotplugOptions hotplug{};
@@ -114,6 +114,7 @@ class DeviceHub {
   void revoke_slots(const std::function<bool(const drivers::DeviceSlot&)>& affected);
   void sync(std::int64_t now_ns);
   int assign_role(const drivers::DeviceSlot& slot);
+  bool filtered(const drivers::DeviceIdentity& identity, const std::string& key);
   void update_snapshot(std::int64_t now_ns);
   void wake() noexcept;
   void log(const std::string& line) const;

@@ -1,7 +1,9 @@
-// The daemon's pipeline: device reader threads (transport -> DevicePipeline -> mailbox),
-// a tracking feed, and the solver loop (mailboxes -> BodySolver -> shm frame) at a fixed
-// rate. Real-time mode runs the threads; deterministic mode steps the same objects in
-// motion time on one thread, as fast as possible, for replays that must be reproducible.
+// The daemon's pipeline: the device layer (DeviceHub: hotplug thread + one reader thread
+// per role, transport -> DevicePipeline -> mailbox -> doorbell), a tracking feed (fake
+// devices), and the solver loop (mailboxes -> neck/arm models -> BodySolver -> shm frame),
+// woken by the doorbell but publishing once per period of a fixed grid. Real devices and
+// fake ones take the same path through the hotplug manager; deterministic mode steps fake
+// sessions in motion time on one thread, as fast as possible, for reproducible replays.
 #pragma once
 
 #include <array>
@@ -10,23 +12,37 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
+#include "proprio/daemon/config.hpp"
+#include "proprio/daemon/device_hub.hpp"
 #include "proprio/daemon/shm_writer.hpp"
 #include "proprio/ik/body_io.hpp"
 
 namespace proprio::daemon {
 
 struct RuntimeOptions {
-  // Fake devices (the only source this build can drive without hardware).
+  // false: real devices (hidraw via the udev enumeration and monitor, filtered by `devices`).
+  bool fake = true;
+  DeviceFilter devices;
+  bool realtime = false;          // SCHED_FIFO for the solver and reader threads, when permitted
+  int realtime_priority = 10;
+
+  // Fake devices (also what tests and the benchmark drive).
   std::string scenario = "demo";  // built-in scenario, when replay_path is empty
   std::string replay_path;        // BVH clip to replay (2 s T-pose prepended)
   std::uint64_t seed = 1;
   bool deterministic = false;     // motion-time stepping, as fast as possible, then exit
   double speed = 1.0;             // real-time factor of the fake motion
   bool left_psmove = true;        // left hand as PS Move ZCM1 (else a second Index controller)
-  float user_height_m = 1.75f;
+  float user_height_m = 1.75f;     // also sizes the neck/arm models of untracked devices
+  double fake_controller_rate_hz = 0.0;  // Index controllers' IMU rate (0: captured ~249 Hz)
 
   double rate_hz = 500.0;         // solver/publish rate
+  // Fraction of each period, before its due time, in which fresh device data publishes at
+  // once (0: strictly periodic; 1: any time after the previous due time).
+  double solver_window = 0.5;
   double run_seconds = 0.0;       // stop after this long (0: until stopped)
   ShmWriterOptions shm{};
 
@@ -41,9 +57,16 @@ struct RuntimeOptions {
 };
 
 // Periodic callbacks from the solver loop (watchdog pings, status lines).
+class SolverCommands;
+
 struct RuntimeHooks {
   std::function<void()> on_ready;                       // ring live, devices open
   std::function<void()> on_tick;                        // ~10 Hz
+  // Control commands and `proprio record`, run on the solver thread each tick (commands.hpp).
+  SolverCommands* commands = nullptr;
+  // Deterministic replay without record_path: wait this long for `proprio record` to attach
+  // before the clip starts (0: start at once).
+  double wait_for_recorder_s = 0.0;
 };
 
 class Runtime {
@@ -67,8 +90,23 @@ class Runtime {
     float arm_span_m = 0.0f;
     std::uint32_t posture = 0;
     std::array<std::uint32_t, 3> device_status{};  // PROPRIO_SHM_DEV_* of head, left, right
+    std::uint32_t frame_flags = 0;                 // PROPRIO_SHM_FRAME_* of the last frame
+    // Report read -> frame visible in the ring, over every frame published so far.
+    std::int64_t latency_p50_ns = 0;
+    std::int64_t latency_p99_ns = 0;
+    std::uint64_t latency_frames = 0;
+    std::size_t devices_running = 0;
+    std::uint64_t frames_on_doorbell = 0;  // published as soon as fresh data arrived
+    std::uint64_t frames_on_due = 0;       // published at the due time, nothing new in the window
   };
   [[nodiscard]] Status status() const noexcept;
+
+  // Every device slot (name, serial, path, role, state, reports, rate, last error); safe
+  // from any thread. Deterministic runs list the three fake devices.
+  [[nodiscard]] std::vector<DeviceInfo> devices() const;
+
+  // Fake mode only: pull out or plug back "head", "left" or "right" like a cable.
+  bool set_fake_plugged(std::string_view device, bool plugged, std::string& error);
 
  private:
   Runtime() = default;

@@ -1,0 +1,268 @@
+// Hotplug through the whole daemon: `propriod --fake` in its own process, its fake devices
+// unplugged and replugged over the control socket ({"cmd":"fake",...}), which goes through
+// the same hotplug manager, reader threads and solver as real hidraw devices. This process
+// reads the ring through libproprio_shm the whole time and checks what a renderer would see.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "proprio/daemon/control.hpp"
+#include "proprio/shm.h"
+
+namespace {
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::string read_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return {};
+  std::string text;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+// A propriod child with fake devices, its own ring, control socket and log.
+class Daemon {
+ public:
+  explicit Daemon(const std::string& tag, std::vector<std::string> extra = {}) {
+    shm = "proprio-hotplug-" + tag + "-" + std::to_string(::getpid());
+    socket = "/tmp/" + shm + ".sock";
+    log = "/tmp/" + shm + ".log";
+    pid = ::fork();
+    if (pid == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, 2);
+      const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
+      std::vector<std::string> args{bin, "--fake=idle", "--shm", shm, "--control-socket", socket};
+      args.insert(args.end(), extra.begin(), extra.end());
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(bin.c_str(), argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Daemon() {
+    if (reader) proprio_shm_close(reader);
+    if (pid > 0) {
+      ::kill(pid, SIGTERM);
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+    }
+    ::shm_unlink(("/" + shm + ".lock").c_str());
+    ::unlink(log.c_str());
+  }
+
+  bool open(double seconds) {
+    const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
+    while (now_ns() < deadline) {
+      if (proprio_shm_open(shm.c_str(), &reader, nullptr, 0) == PROPRIO_SHM_OK) {
+        proprio_shm_frame f{};
+        while (now_ns() < deadline) {
+          if (proprio_shm_read_latest(reader, &f) == PROPRIO_SHM_OK) return true;
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+  nlohmann::json call(const nlohmann::json& request) {
+    std::string error;
+    auto reply = proprio::daemon::control_call(socket, request, 2000, error);
+    if (!reply) return {{"ok", false}, {"error", error}};
+    return *reply;
+  }
+
+  nlohmann::json plug(const std::string& device, bool plugged) {
+    return call({{"cmd", "fake"}, {"action", plugged ? "replug" : "unplug"}, {"device", device}});
+  }
+
+  std::string shm, socket, log;
+  pid_t pid = -1;
+  proprio_shm_reader* reader = nullptr;
+};
+
+// Polls the ring until `pred` holds for the newest frame; returns that frame's publish time
+// (0 on timeout).
+std::int64_t wait_for(proprio_shm_reader* r, const std::function<bool(const proprio_shm_frame&)>& pred,
+                      double seconds, proprio_shm_frame* out = nullptr) {
+  const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
+  proprio_shm_frame f{};
+  while (now_ns() < deadline) {
+    if (proprio_shm_read_latest(r, &f) == PROPRIO_SHM_OK && pred(f)) {
+      if (out) *out = f;
+      return static_cast<std::int64_t>(f.publish_time_ns);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  return 0;
+}
+
+bool connected(const proprio_shm_frame& f, int slot) {
+  return (f.devices[slot].status & PROPRIO_SHM_DEV_CONNECTED) != 0;
+}
+
+// A second reader in this process that reads the newest frame every millisecond and
+// counts anything a renderer would call a failure.
+class Watcher {
+ public:
+  explicit Watcher(const std::string& shm) {
+    EXPECT_EQ(proprio_shm_open(shm.c_str(), &reader_, nullptr, 0), PROPRIO_SHM_OK);
+    generation_ = proprio_shm_generation(reader_);
+    thread_ = std::thread([this] {
+      proprio_shm_frame f{};
+      while (!stop_) {
+        const proprio_shm_status st = proprio_shm_read_latest(reader_, &f);
+        if (st != PROPRIO_SHM_OK) {
+          ++errors_;
+        } else {
+          if (f.frame_number < last_) ++backwards_;
+          last_ = f.frame_number;
+          ++reads_;
+        }
+        if (proprio_shm_generation(reader_) != generation_) ++generation_changes_;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+  }
+  ~Watcher() {
+    stop_ = true;
+    thread_.join();
+    proprio_shm_close(reader_);
+  }
+  std::uint64_t last() const { return last_; }
+  std::atomic<std::uint64_t> errors_{0}, backwards_{0}, reads_{0}, generation_changes_{0};
+
+ private:
+  proprio_shm_reader* reader_ = nullptr;
+  std::uint64_t generation_ = 0;
+  std::atomic<std::uint64_t> last_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
+  Daemon d("replug");
+  ASSERT_TRUE(d.open(20.0)) << read_file(d.log);
+  // Wait until every device streams (the head and both hands connected and tracked).
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) {
+              return connected(f, 0) && connected(f, 1) && connected(f, 2) &&
+                     (f.devices[1].status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+            }, 20.0), 0) << read_file(d.log);
+  Watcher watcher(d.shm);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::uint64_t before = watcher.last();
+
+  const std::int64_t t_unplug = now_ns();
+  ASSERT_TRUE(d.plug("left", false).value("ok", false));
+  proprio_shm_frame lost{};
+  const std::int64_t t_marked = wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 2.0, &lost);
+  ASSERT_GT(t_marked, 0) << "the unplugged controller never showed as disconnected\n" << read_file(d.log);
+  EXPECT_LT(t_marked - t_unplug, 100'000'000) << "marked after " << (t_marked - t_unplug) / 1000 << " us";
+
+  // Degraded, not dropped: the lost hand comes from the arm model and the frame says so.
+  proprio_shm_frame degraded{};
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 1.0, &degraded), 0);
+  EXPECT_TRUE(degraded.frame_flags & PROPRIO_SHM_FRAME_LEFT_DEGRADED);
+  EXPECT_FALSE(degraded.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED);
+  EXPECT_TRUE(degraded.devices[1].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
+  EXPECT_FALSE(degraded.devices[1].status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+  EXPECT_TRUE(connected(degraded, 0) && connected(degraded, 2)) << "the other devices keep streaming";
+  // The arm model puts the hand below the shoulder, near the head, not at the origin.
+  const float* hand = degraded.joints[9].position_m;  // leftHand
+  const float* head = degraded.joints[5].position_m;
+  EXPECT_LT(hand[1], head[1]);
+  EXPECT_GT(hand[1], 0.5f);
+  EXPECT_LT(std::abs(hand[0] - head[0]) + std::abs(hand[2] - head[2]), 1.0f);
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::int64_t t_replug = now_ns();
+  ASSERT_TRUE(d.plug("left", true).value("ok", false));
+  const std::int64_t t_back = wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 1); }, 3.0);
+  ASSERT_GT(t_back, 0) << "the replugged controller never came back\n" << read_file(d.log);
+  EXPECT_LT(t_back - t_replug, 1'000'000'000) << "reopened after " << (t_back - t_replug) / 1'000'000 << " ms";
+  proprio_shm_frame back{};
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) {
+              return connected(f, 1) && (f.devices[1].status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED) &&
+                     !(f.frame_flags & PROPRIO_SHM_FRAME_LEFT_DEGRADED);
+            }, 3.0, &back), 0) << "the replugged controller streams and is tracked again";
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_GT(watcher.last(), before + 200) << "frames kept coming throughout";
+  EXPECT_EQ(watcher.errors_.load(), 0u);
+  EXPECT_EQ(watcher.backwards_.load(), 0u);
+  EXPECT_EQ(watcher.generation_changes_.load(), 0u) << "a hotplug must not restart the writer";
+  EXPECT_EQ(proprio_shm_check_writer(d.reader, 0, 250'000'000), PROPRIO_SHM_OK);
+
+  // proprio devices sees the slot's history: two starts, running again.
+  const nlohmann::json status = d.call({{"cmd", "status"}});
+  EXPECT_TRUE(status.value("ok", false)) << status.dump();
+  EXPECT_EQ(status.value("devices_running", 0), 3) << status.dump();
+}
+
+TEST(HotplugE2E, FlappingDeviceIsHeldBackThenRecovers) {
+  Daemon d("flap");
+  ASSERT_TRUE(d.open(20.0)) << read_file(d.log);
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 20.0), 0);
+  Watcher watcher(d.shm);
+  // Three quick unplugs inside the flap window (3 in 10 s): the third re-add is held 5 s.
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(d.plug("right", false).value("ok", false));
+    ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 2); }, 1.0), 0);
+    ASSERT_TRUE(d.plug("right", true).value("ok", false));
+    if (i < 2) {
+      ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 1.0), 0);
+    }
+  }
+  const std::int64_t t_last = now_ns();
+  // Held back: still disconnected (arm model) well after the last replug...
+  EXPECT_EQ(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 3.0), 0)
+      << "a flapping device must be held back before it is opened again";
+  proprio_shm_frame held{};
+  ASSERT_EQ(proprio_shm_read_latest(d.reader, &held), PROPRIO_SHM_OK);
+  EXPECT_TRUE(held.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED);
+  EXPECT_TRUE(held.devices[2].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
+  // ...then it recovers on its own after the hold (5 s).
+  const std::int64_t t_back = wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 6.0);
+  ASSERT_GT(t_back, 0) << "the flapping device never recovered\n" << read_file(d.log);
+  EXPECT_GT(t_back - t_last, 4'000'000'000);
+  EXPECT_NE(read_file(d.log).find("is flapping"), std::string::npos) << read_file(d.log);
+  EXPECT_EQ(watcher.errors_.load(), 0u);
+  EXPECT_EQ(watcher.generation_changes_.load(), 0u);
+  EXPECT_GT(watcher.reads_.load(), 1000u);
+}
+
+TEST(HotplugE2E, UnknownFakeDeviceOrActionIsRefusedInOneLine) {
+  Daemon d("refuse");
+  ASSERT_TRUE(d.open(20.0)) << read_file(d.log);
+  const nlohmann::json bad_device = d.plug("tail", false);
+  EXPECT_FALSE(bad_device.value("ok", true));
+  EXPECT_NE(bad_device.value("error", "").find("head, left, right"), std::string::npos) << bad_device.dump();
+  const nlohmann::json bad_action = d.call({{"cmd", "fake"}, {"action", "shake"}, {"device", "left"}});
+  EXPECT_FALSE(bad_action.value("ok", true));
+  EXPECT_NE(bad_action.value("error", "").find("unplug"), std::string::npos) << bad_action.dump();
+}
+
+}  // namespace
