@@ -152,7 +152,10 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         // Never both feet in the air while walking: a swing past half-way lands where it is
         // (it only drops, it never slides) so the trailing foot can go.
         auto& other = feet_[1 - f];
-        if (bob_timed && !other.planted && other.phase > 0.5f) {
+        const float other_xz = glm::length(Flat(in.hip_m[1 - f] - other.ankle_m));
+        const float other_dy = in.hip_m[1 - f].y - in.ankle_height_m;
+        const bool other_reachable = other_xz * other_xz + other_dy * other_dy < 0.97f * in.leg_length_m * in.leg_length_m;
+        if (bob_timed && !other.planted && other.phase > 0.5f && other_reachable) {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
         }
