@@ -2,6 +2,7 @@
 // solve in-process, score MPJPE against the ground truth. Thresholds sit slightly above
 // what the solver reaches today (docs/body.md), so a regression fails loudly.
 // Skipped, loudly, when the shared data or python3+numpy are absent.
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -97,8 +98,22 @@ TEST(SharedClipRegression, MpjpeStaysWithinThresholds) {
     BodyOutput out;
     double clip_sum = 0.0;
     long clip_frames = 0;
+    std::array<glm::vec3, 2> planted_at{};
+    std::array<bool, 2> was_planted{};
+    float max_slide_m = 0.0f;
     for (std::size_t i = 0; i < clip.input.size(); ++i) {
       ASSERT_TRUE(solver.Run(clip.input[i], out));
+      // Planted-foot sliding: the output ankle's horizontal drift while its foot is planted.
+      for (std::size_t s = 0; s < 2; ++s) {
+        const glm::vec3 a = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
+        const bool planted = solver.diagnostics().foot_planted[s];
+        if (planted && was_planted[s]) {
+          max_slide_m = std::max(max_slide_m, std::hypot(a.x - planted_at[s].x, a.z - planted_at[s].z));
+        } else if (planted) {
+          planted_at[s] = a;
+        }
+        was_planted[s] = planted;
+      }
       const auto it = gt.joints.find(clip.frame[i]);
       if (it == gt.joints.end()) continue;
       double all = 0.0, lower = 0.0, hands = 0.0;
@@ -121,6 +136,7 @@ TEST(SharedClipRegression, MpjpeStaysWithinThresholds) {
     const double clip_cm = 100.0 * clip_sum / static_cast<double>(clip_frames);
     std::printf("  %-45s MPJPE %5.1f cm (%ld frames)\n", name.c_str(), clip_cm, clip_frames);
     EXPECT_LT(clip_cm, 16.0) << name << ": worse than any clip reaches today (naive is 10-28 cm)";
+    EXPECT_LT(max_slide_m, 0.01f) << name << ": a planted foot slid (target <= 1 cm)";
     ++clips;
   }
   ASSERT_EQ(clips, 13) << "expected the 13 shared clips";
