@@ -148,7 +148,8 @@ int main(int argc, char** argv) {
       if (ev == proprio::daemon::SignalEvent::stop) stop = true;
       if (ev != proprio::daemon::SignalEvent::reload) continue;
       // SIGHUP: check the file again and keep the ring either way. A bad file changes
-      // nothing; settings that shape the pipeline (devices, rate, shm) apply at the next start.
+      // nothing; the solver rate and the device filter apply at once, shm settings at the
+      // next start.
       if (config_path.empty()) {
         std::fprintf(stderr, "propriod: SIGHUP: no --config file to reload\n");
         continue;
@@ -160,8 +161,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "propriod: SIGHUP: %s has errors; keeping the running configuration\n",
                      config_path.c_str());
       } else {
-        std::fprintf(stderr, "propriod: SIGHUP: %s reloaded; the ring stays; device, rate and shm "
-                     "changes apply at the next start\n", config_path.c_str());
+        // --rate on the command line wins over the file, as at start.
+        runtime->reconfigure(rate_hz > 0 ? 0.0 : reloaded.config->solver.rate_hz, reloaded.config->devices);
+        std::fprintf(stderr, "propriod: SIGHUP: %s reloaded; the ring stays; solver rate and [devices] "
+                     "applied now, shm changes at the next start\n", config_path.c_str());
       }
       notifier.ready();
     }
@@ -183,7 +186,7 @@ int main(int argc, char** argv) {
                           {"shm", options.shm.name},
                           {"generation", st.generation},
                           {"frames", st.frames},
-                          {"rate_hz", options.rate_hz},
+                          {"rate_hz", st.rate_hz},
                           {"uptime_s", static_cast<double>(proprio::monotonic_now_ns() - started_ns) * 1e-9},
                           {"source", !options.fake ? std::string("devices")
                                      : options.replay_path.empty() ? "fake:" + options.scenario : options.replay_path},

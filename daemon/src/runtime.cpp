@@ -166,6 +166,8 @@ struct Runtime::Impl {
   std::int64_t last_p50_ns = 0;
   std::atomic<std::uint64_t> frames_on_doorbell{0};  // published as fresh data arrived
   std::atomic<std::uint64_t> frames_on_due{0};       // published at the due time (nothing new)
+  std::atomic<std::int64_t> pending_period_ns{0};    // SIGHUP: a new rate for the solver loop
+  std::atomic<double> rate_hz{0.0};                  // the rate the loop runs at
   std::int64_t last_p99_ns = 0;
 
 
@@ -264,6 +266,7 @@ struct Runtime::Impl {
     st.devices_running = hub ? hub->running() : devices.size();
     st.frames_on_doorbell = frames_on_doorbell.load(std::memory_order_relaxed);
     st.frames_on_due = frames_on_due.load(std::memory_order_relaxed);
+    st.rate_hz = rate_hz.load(std::memory_order_relaxed);
     status.store(st);
   }
 
@@ -322,6 +325,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
   m.clip = clip;
   m.clip_start_ns = replay_options.tpose_hold_ns + replay_options.tpose_blend_ns;
   m.lengths = fusion::BodyLengths::from_height(options.user_height_m);
+  m.rate_hz.store(options.rate_hz);
   m.default_neck_pivot_m = glm::vec3(0.0f, m.lengths.eye_height_m - m.lengths.neck_to_eye_up_m, 0.0f);
 
   if (!options.state_dir.empty()) {
@@ -470,6 +474,12 @@ std::vector<DeviceInfo> Runtime::devices() const {
   return out;
 }
 
+void Runtime::reconfigure(double rate_hz, const DeviceFilter& devices) {
+  if (!impl_ || !impl_->hub) return;  // deterministic runs step in motion time: nothing to change
+  if (rate_hz > 0) impl_->pending_period_ns.store(static_cast<std::int64_t>(1e9 / rate_hz));
+  impl_->hub->set_filter(devices);
+}
+
 bool Runtime::set_fake_plugged(std::string_view device, bool plugged, std::string& error) {
   if (!impl_ || !impl_->fake_devices) {
     error = "only a real-time fake run (propriod --fake) has fake devices to unplug";
@@ -486,7 +496,7 @@ Runtime::Status Runtime::status() const noexcept {
 
 int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
   Impl& m = *impl_;
-  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / m.options.rate_hz);
+  std::int64_t period_ns = static_cast<std::int64_t>(1e9 / m.options.rate_hz);
   const std::int64_t start_ns = monotonic_now_ns();
   const std::int64_t limit_ns =
       m.options.run_seconds > 0 ? static_cast<std::int64_t>(m.options.run_seconds * 1e9) : INT64_MAX;
@@ -569,6 +579,13 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
   // doorbell ring (a device stored a new state) publishes at once, else the due time does.
   SolverSchedule schedule(start_ns, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
   while (!stop.load(std::memory_order_relaxed) && schedule.due_ns() < motion_end_ns) {
+    if (const std::int64_t p = m.pending_period_ns.exchange(0); p > 0 && p != period_ns) {
+      // SIGHUP with a new [solver] rate_hz: a new grid from now on; the ring stays.
+      period_ns = p;
+      schedule = SolverSchedule(monotonic_now_ns(), p, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(p)));
+      m.rate_hz.store(1e9 / static_cast<double>(p));
+      std::fprintf(stderr, "propriod: solver rate now %.0f Hz\n", 1e9 / static_cast<double>(p));
+    }
     if (schedule.due_ns() - start_ns > limit_ns) break;
     bool rung = false;
     if (schedule.window_open_ns() >= schedule.due_ns()) {

@@ -12,6 +12,7 @@
 #include "proprio/daemon/realtime.hpp"
 #include "proprio/drivers/device_table.hpp"
 #include "proprio/drivers/udev_monitor.hpp"
+#include "proprio/shm.h"
 
 namespace proprio::daemon {
 
@@ -143,8 +144,13 @@ void DeviceHub::start(std::string& warning) {
       posted.swap(posted_);
     }
     for (auto& p : posted) {
-      if (p.add && !filtered(p.identity, p.key)) manager_->add(p.identity, p.key, now);
-      if (!p.add) manager_->remove_path(p.identity.path, now);
+      if (p.add && filtered(p.identity, p.key)) {
+        filtered_posts_.push_back(p);
+      } else if (p.add) {
+        manager_->add(p.identity, p.key, now);
+      } else {
+        manager_->remove_path(p.identity.path, now);
+      }
     }
   }
   sync(now);
@@ -178,6 +184,57 @@ void DeviceHub::post_remove(std::string path) {
     posted_.push_back(std::move(p));
   }
   wake();
+}
+
+void DeviceHub::set_filter(DeviceFilter filter) {
+  {
+    std::lock_guard lock(mutex_);
+    new_filter_ = std::move(filter);
+  }
+  wake();
+}
+
+void DeviceHub::apply_filter(DeviceFilter filter, std::int64_t now_ns) {
+  options_.filter = std::move(filter);
+  ignored_keys_.clear();  // say again what the new filter excludes
+  // Close what is now excluded, like an unplug (the slot keeps its role for a later accept).
+  for (const auto& slot : manager_->slots()) {
+    if (slot->state == SlotState::absent || options_.filter.accepts(slot->identity)) continue;
+    const std::string path = slot->identity.path;
+    log("closing " + slot->identity.product + " (" + path + "): now excluded by [devices]");
+    filtered_posts_.push_back({true, slot->identity, slot->key});  // reopened if a later filter accepts it
+    revoke_slots([&](const drivers::DeviceSlot& s) { return s.identity.path == path; });
+    for (auto& r : readers_) {
+      if (r->offer_slot == slot->index) {
+        // Nobody reads it any more: publish the loss now, as the reader would on an unplug.
+        DeviceState st;
+        if (r->state.load(st)) {
+          st.status &= ~(PROPRIO_SHM_DEV_CONNECTED | PROPRIO_SHM_DEV_ORIENTATION_TRACKED |
+                         PROPRIO_SHM_DEV_POSITION_TRACKED);
+          r->state.store(st);
+        }
+      }
+    }
+    manager_->remove_path(path, now_ns);
+  }
+  // Open what is now accepted: fake devices refused before, and every present hidraw node.
+  std::vector<Posted> retry;
+  retry.swap(filtered_posts_);
+  for (auto& p : retry) {
+    if (filtered(p.identity, p.key)) {
+      filtered_posts_.push_back(p);
+    } else {
+      manager_->add(p.identity, p.key, now_ns);
+    }
+  }
+  if (options_.real_devices) {
+    std::string error;
+    for (const auto& record : drivers::enumerate_hidraw(error)) {
+      drivers::HotplugEvent event;
+      std::string why;
+      if (drivers::parse_hidraw_record(record, event.info, why)) handle_udev(event, now_ns);
+    }
+  }
 }
 
 std::array<drivers::DeviceIdentity, kRoleCount> DeviceHub::identities() const {
@@ -465,7 +522,10 @@ void DeviceHub::hotplug_loop() {
       posted.swap(posted_);
     }
     for (auto& p : posted) {
-      if (p.add && filtered(p.identity, p.key)) continue;
+      if (p.add && filtered(p.identity, p.key)) {
+        filtered_posts_.push_back(p);
+        continue;
+      }
       if (p.add) {
         revoke_slots([&](const drivers::DeviceSlot& s) { return s.key == p.key; });
         manager_->add(p.identity, p.key, now);
@@ -474,6 +534,12 @@ void DeviceHub::hotplug_loop() {
         manager_->remove_path(p.identity.path, now);
       }
     }
+    std::optional<DeviceFilter> filter;
+    {
+      std::lock_guard lock(mutex_);
+      filter.swap(new_filter_);
+    }
+    if (filter) apply_filter(std::move(*filter), now);
     for (auto& r : readers_) {
       if (!r->ended.load(std::memory_order_acquire)) continue;
       const int slot = r->offer_slot;

@@ -19,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -84,6 +85,9 @@ class DeviceHub {
   // Any thread: an add/remove for the hotplug thread (fake devices; tests).
   void post_add(const drivers::DeviceIdentity& identity, std::string key);
   void post_remove(std::string path);
+  // Any thread (SIGHUP): a new [devices] filter. Devices it now excludes are closed (their
+  // roles degrade like an unplug); devices it now accepts are enumerated again and opened.
+  void set_filter(DeviceFilter filter);
 
   // Solver side, lock-free.
   [[nodiscard]] const Mailbox<DeviceState>& state(std::size_t role) const noexcept;
@@ -113,6 +117,7 @@ class DeviceHub {
   void revoke(Reader& r);
   void revoke_slots(const std::function<bool(const drivers::DeviceSlot&)>& affected);
   void sync(std::int64_t now_ns);
+  void apply_filter(DeviceFilter filter, std::int64_t now_ns);
   int assign_role(const drivers::DeviceSlot& slot);
   bool filtered(const drivers::DeviceIdentity& identity, const std::string& key);
   void update_snapshot(std::int64_t now_ns);
@@ -135,6 +140,8 @@ class DeviceHub {
   std::atomic<std::size_t> biases_restored_{0};
   mutable std::mutex mutex_;  // guards posted_, snapshot_, identities_ (never on the hot path)
   std::vector<Posted> posted_;
+  std::optional<DeviceFilter> new_filter_;
+  std::vector<Posted> filtered_posts_;  // adds the filter refused (fake devices), for a new filter
   std::vector<DeviceInfo> snapshot_;
   std::vector<int> snapshot_reader_;  // reader of each snapshot row (-1: none)
   std::array<drivers::DeviceIdentity, kRoleCount> identities_{};

@@ -98,12 +98,17 @@ class Runtime {
     std::size_t devices_running = 0;
     std::uint64_t frames_on_doorbell = 0;  // published as soon as fresh data arrived
     std::uint64_t frames_on_due = 0;       // published at the due time, nothing new in the window
+    double rate_hz = 0.0;                  // the solver's rate now (SIGHUP may change it)
   };
   [[nodiscard]] Status status() const noexcept;
 
   // Every device slot (name, serial, path, role, state, reports, rate, last error); safe
   // from any thread. Deterministic runs list the three fake devices.
   [[nodiscard]] std::vector<DeviceInfo> devices() const;
+
+  // SIGHUP: a new solver rate (<= 0: keep) and device filter, applied while running; the
+  // ring stays. No-op in deterministic runs.
+  void reconfigure(double rate_hz, const DeviceFilter& devices);
 
   // Fake mode only: pull out or plug back "head", "left" or "right" like a cable.
   bool set_fake_plugged(std::string_view device, bool plugged, std::string& error);
