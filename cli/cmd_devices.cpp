@@ -1,7 +1,9 @@
 // `proprio devices`: what is plugged in, what each device is, and what is wrong with it,
 // as one line a person can act on. The decisions live in drivers/diagnose.hpp (pure,
 // unit-tested); this file only gathers inputs (udev, access checks, rule files) and prints.
-// Exit code: 0 when at least one supported device is ready, 1 otherwise.
+// When propriod runs, its own view comes first (the `devices` control command: slot, role,
+// state, reports, rate, flags, last error), then the local hidraw diagnosis.
+// Exit code: 0 when at least one supported device is ready (here or in propriod), 1 otherwise.
 #include <poll.h>
 #include <unistd.h>
 
@@ -12,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command.hpp"
+#include "proprio/daemon/control.hpp"
 #include "proprio/drivers/diagnose.hpp"
 #include "proprio/drivers/enumerate.hpp"
 #include "proprio/drivers/libusb_transport.hpp"
@@ -114,23 +117,64 @@ int watch() {
   }
 }
 
+// propriod's device slots, when it answers; returns how many are running (-1: not reachable).
+int print_daemon_view(const std::string& socket) {
+  std::string error;
+  const std::string path = proprio::daemon::client_control_socket_path(socket);
+  const auto reply = proprio::daemon::control_call(path, {{"cmd", "devices"}}, 1000, error);
+  if (!reply) {
+    std::printf("propriod: not reachable (%s)\n\n", error.c_str());
+    return -1;
+  }
+  if (!reply->value("ok", false)) {
+    std::printf("propriod at %s: %s\n\n", path.c_str(), reply->value("error", std::string("refused")).c_str());
+    return -1;
+  }
+  const auto& list = (*reply)["devices"];
+  std::printf("propriod at %s: %zu device slot(s)\n", path.c_str(), list.size());
+  int running = 0;
+  if (!list.empty()) {
+    std::printf("%-4s %-10s %-8s %-34s %-18s %9s %8s  %s\n", "SLOT", "ROLE", "STATE", "DEVICE", "SERIAL", "REPORTS",
+                "RATE", "FLAGS");
+  }
+  for (const auto& d : list) {
+    std::string flags;
+    for (const auto& f : d.value("flags", nlohmann::json::array())) flags += (flags.empty() ? "" : ",") + f.get<std::string>();
+    const std::string state = d.value("state", "");
+    running += state == "running";
+    std::printf("%-4d %-10s %-8s %-34s %-18s %9llu %6.1f/s  %s\n", d.value("slot", 0), d.value("role", "").c_str(),
+                state.c_str(), d.value("product", d.value("name", "")).c_str(), d.value("serial", "").c_str(),
+                static_cast<unsigned long long>(d.value("reports", 0ull)), d.value("rate_hz", 0.0),
+                flags.empty() ? "-" : flags.c_str());
+    const std::string last_error = d.value("last_error", "");
+    if (!last_error.empty()) std::printf("     last error: %s\n", last_error.c_str());
+  }
+  std::printf("\n");
+  return running;
+}
+
 int run_devices(int argc, char** argv) {
   CLI::App app{"List supported VR/IMU devices that are plugged in and say what is wrong with each", "proprio devices"};
   bool all = false, usb = false, watching = false;
   app.add_flag("-a,--all", all, "also list HID devices proprio does not use");
   app.add_flag("--usb", usb, "read USB descriptor strings with libusb for USB devices");
   app.add_flag("-w,--watch", watching, "after listing, print devices as they are plugged in and out");
+  std::string socket;
+  bool local_only = false;
+  app.add_option("--socket", socket, "propriod's control socket (default: /run/proprio/control, else the session's)");
+  app.add_flag("--local", local_only, "only the local hidraw diagnosis, not propriod's view");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  const int daemon_running = local_only ? -1 : print_daemon_view(socket);
   std::size_t nodes = 0;
   std::string error;
   const std::vector<Row> rows = scan(nodes, error);
   if (!error.empty()) {
     std::fprintf(stderr, "proprio devices: %s\n", error.c_str());
-    return 1;
+    return daemon_running > 0 ? 0 : 1;
   }
   std::size_t supported = 0, ready = 0;
   std::vector<const Row*> listed;
@@ -153,7 +197,7 @@ int run_devices(int argc, char** argv) {
     }
   }
   if (watching) return watch();
-  return ready > 0 ? 0 : 1;
+  return ready > 0 || daemon_running > 0 ? 0 : 1;
 }
 
 }  // namespace

@@ -12,7 +12,9 @@
 
 #include "proprio/core/clock.hpp"
 #include "proprio/daemon/config.hpp"
+#include "proprio/daemon/commands.hpp"
 #include "proprio/daemon/control.hpp"
+#include "proprio/daemon/control_handlers.hpp"
 #include "proprio/daemon/notify.hpp"
 #include "proprio/daemon/runtime.hpp"
 #include "proprio/daemon/signals.hpp"
@@ -79,6 +81,12 @@ int main(int argc, char** argv) {
   app.add_option("--control-socket", control_socket, "Unix socket for proprio status/calibrate/... (default from config)");
   app.add_option("--record", record, "Write every solved frame to this file");
   app.add_option("--record-format", record_format, "joints-csv (bvh_eval.py score)");
+  double wait_recorder_s = 10.0;
+  bool no_wait = false;
+  app.add_option("--wait-recorder", wait_recorder_s,
+                 "Deterministic replay without --record: wait this many seconds for `proprio record` "
+                 "before the clip starts (default 10)");
+  app.add_flag("--no-wait", no_wait, "Deterministic replay: start at once, even with no recorder attached");
   CLI11_PARSE(app, argc, argv);
 
   if (!check_config_path.empty()) return proprio::daemon::check_config_main(check_config_path);
@@ -170,8 +178,19 @@ int main(int argc, char** argv) {
     }
   });
 
+  // Commands into the solver thread and the handlers that send them (docs/control.md).
+  proprio::daemon::SolverCommands solver_commands;
+  proprio::daemon::ControlHandlersOptions handler_options;
+  handler_options.profile_dir = !state_dir.empty()     ? state_dir + "/profiles"
+                                : !config_path.empty() ? config.paths.profile_dir
+                                                       : "";
+  handler_options.startup_profile = config.paths.profile;
+  proprio::daemon::ControlHandlers handlers(*runtime, solver_commands, handler_options);
+  handlers.apply_startup_profile(stderr);
+
   // The control socket is a convenience: a daemon that cannot bind it still publishes.
   proprio::daemon::ControlServer control;
+  bool control_up = false;
   const auto started_ns = proprio::monotonic_now_ns();
   control.on("status", [&](const nlohmann::json&) {
     const auto st = runtime->status();
@@ -202,6 +221,7 @@ int main(int argc, char** argv) {
                           {"frames_on_due", st.frames_on_due},
                           {"devices", devices}};
   });
+  handlers.register_with(control);  // devices, calibrate, recenter, profile, record
   if (fake) {
     // Tests pull a fake device out of a running daemon: {"cmd":"fake","action":"unplug"|"replug",
     // "device":"head"|"left"|"right"} (what udev would report for a real cable).
@@ -221,6 +241,8 @@ int main(int argc, char** argv) {
     if (!control_socket.empty() && control_options) control_options->socket_path = control_socket;
     if (!control_options || !control.start(*control_options, error)) {
       std::fprintf(stderr, "propriod: control socket disabled: %s\n", error.c_str());
+    } else {
+      control_up = true;
     }
   }
 
@@ -242,8 +264,12 @@ int main(int argc, char** argv) {
     }
   };
   hooks.on_tick = [&] { watchdog.tick(proprio::monotonic_now_ns()); };
+  hooks.commands = &solver_commands;
+  hooks.wait_for_recorder_s = control_up && !no_wait ? wait_recorder_s : 0.0;
   const int rc = runtime->run(stop, hooks);
   notifier.stopping();
+  handlers.runtime_stopped();
+  control.drain(5000);  // a recording's final reply reaches `proprio record`
   control.stop();
   stop = true;
   watcher.join();

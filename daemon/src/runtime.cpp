@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "proprio/core/clock.hpp"
+#include "proprio/daemon/commands.hpp"
 #include "proprio/daemon/device_hub.hpp"
 #include "proprio/daemon/device_pipeline.hpp"
 #include "proprio/daemon/doorbell.hpp"
@@ -170,6 +171,7 @@ struct Runtime::Impl {
   std::atomic<double> rate_hz{0.0};                  // the rate the loop runs at
   std::int64_t last_p99_ns = 0;
 
+  SolverCommands* commands = nullptr;  // control socket's commands and recorder (hooks)
 
   explicit Impl(const ik::BodySolverConfig& cfg) : solver(cfg) {}
 
@@ -206,6 +208,7 @@ struct Runtime::Impl {
       }
       work[i] = states[i];
     }
+    if (commands) commands->before_solve(solver, work, have_state, t_ns);  // control commands, recenter
     // Untracked or lost devices: neck model for the head, arm model for the hands.
     InferenceResult inferred;
     InferPositionsJob infer;
@@ -226,6 +229,7 @@ struct Runtime::Impl {
       return;
     }
     solver.Run(in, body);
+    if (commands) commands->after_solve(solver, body, t_ns);  // calibration news, recording
     if (solver.profile().generation != last_calibration_generation) {
       last_calibration_generation = solver.profile().generation;
       publish_topology();
@@ -271,9 +275,10 @@ struct Runtime::Impl {
   }
 
   void record_row(std::int64_t clip_frame, double time_s) {
-    if (!record || clip_frame <= last_recorded_frame) return;
-    ik::io::WriteJointRow(record, static_cast<int>(clip_frame), time_s, body, solver.diagnostics());
+    if (clip_frame <= last_recorded_frame) return;
+    if (commands) commands->on_clip_frame(clip_frame, time_s, body, solver.diagnostics());  // proprio record
     last_recorded_frame = clip_frame;
+    if (record) ik::io::WriteJointRow(record, static_cast<int>(clip_frame), time_s, body, solver.diagnostics());
   }
 
   void tracking_loop(std::int64_t start_ns) {
@@ -501,6 +506,11 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
   const std::int64_t limit_ns =
       m.options.run_seconds > 0 ? static_cast<std::int64_t>(m.options.run_seconds * 1e9) : INT64_MAX;
   m.writer->go_live(start_ns);
+  m.commands = hooks.commands;
+  if (m.commands) {
+    m.commands->configure({m.clip != nullptr, m.options.deterministic,
+                           m.clip ? 1.0 / m.clip->fps() : 1.0 / m.options.rate_hz});
+  }
 
   if (m.options.deterministic) {
     // Motion-time stepping on this thread: regular ticks plus one tick exactly at every
@@ -512,6 +522,14 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
     std::int64_t next_regular = 0;
     std::int64_t next_clip_frame = 0;
     if (hooks.on_ready) hooks.on_ready();
+    if (m.commands && m.clip && !m.record && hooks.wait_for_recorder_s > 0) {
+      // Every frame of the clip must reach `proprio record`: start once it is attached.
+      std::fprintf(stderr, "propriod: waiting up to %.0f s for `proprio record` before the replay starts "
+                   "(--no-wait to skip)\n", hooks.wait_for_recorder_s);
+      if (!m.commands->wait_for_recorder(m.solver, static_cast<std::int64_t>(hooks.wait_for_recorder_s * 1e9), stop)) {
+        std::fprintf(stderr, "propriod: no recorder attached; replaying anyway\n");
+      }
+    }
     std::array<fake::TrackedPose, 3> poses{};
     for (std::int64_t tick = 0; !stop.load(); ++tick) {
       const std::int64_t clip_t = m.clip ? m.clip_start_ns + next_clip_frame * clip_period_ns : INT64_MAX;

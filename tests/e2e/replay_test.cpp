@@ -1,7 +1,9 @@
-// End-to-end replay of shared clips: `propriod --fake-replay CLIP --deterministic --record`
-// must score within 1.5 cm MPJPE of what `proprio solve` reaches on the same clip from
-// perfect poses (bvh_eval.py export). Needs ../shared (data + tools) and python3-numpy;
-// reported as SKIPPED, loudly, when they are absent.
+// End-to-end replay of shared clips: `propriod --fake-replay CLIP --deterministic` recorded
+// two ways — in-process with `--record`, and by `proprio record --format joints-csv` over the
+// control socket (the descriptor passed with SCM_RIGHTS, the replay waiting for it) — must
+// score within 1.5 cm MPJPE of what `proprio solve` reaches on the same clip from perfect
+// poses (bvh_eval.py export). Needs ../shared (data + tools) and python3-numpy; reported as
+// SKIPPED, loudly, when they are absent.
 #include <gtest/gtest.h>
 
 #include <sys/mman.h>
@@ -83,14 +85,35 @@ TEST_P(Replay, WholeChainIsWithinOneAndAHalfCentimetresOfThePerfectInputSolver) 
   ASSERT_EQ(run(py + " score --gt '" + prefix + ".gt.csv' --pred '" + prefix + ".e2e.csv' --json '" + prefix +
                 ".e2e.json' >/dev/null"),
             0);
+  // The same replay recorded by `proprio record` through the control socket: propriod waits
+  // for the recorder before the clip starts and ends the recording when the clip ends.
+  const std::string socket = dir_ + "/control-" + clip;
+  const std::string shm2 = shm + "-rec";
+  ASSERT_EQ(run("(" + kBin + "/propriod --fake-replay '" + bvh + "' --deterministic --seed 7 --shm '" + shm2 +
+                "' --control-socket '" + socket + "' 2>'" + prefix + ".rec.log' & " +
+                "for i in $(seq 200); do [ -S '" + socket + "' ] && break; sleep 0.05; done; " + kBin +
+                "/proprio record --socket '" + socket + "' --format joints-csv --out '" + prefix +
+                ".rec.csv' >'" + prefix + ".record.out' 2>&1; rc=$?; wait $!; exit $rc)"),
+            0)
+      << "proprio record failed: " << prefix << ".record.out";
+  ASSERT_EQ(run(py + " score --gt '" + prefix + ".gt.csv' --pred '" + prefix + ".rec.csv' --json '" + prefix +
+                ".rec.json' >/dev/null"),
+            0);
   const double perfect = json_number(prefix + ".solve.json", "mpjpe_cm");
   const double chain = json_number(prefix + ".e2e.json", "mpjpe_cm");
+  const double recorded = json_number(prefix + ".rec.json", "mpjpe_cm");
   ASSERT_GT(perfect, 0.0);
   ASSERT_GT(chain, 0.0);
-  std::printf("%s: MPJPE perfect-input solve %.2f cm, end-to-end %.2f cm (+%.2f)\n", clip.c_str(), perfect,
-              chain, chain - perfect);
+  ASSERT_GT(recorded, 0.0);
+  std::printf("%s: MPJPE perfect-input solve %.2f cm, end-to-end --record %.2f cm (+%.2f), proprio record %.2f cm "
+              "(+%.2f)\n",
+              clip.c_str(), perfect, chain, chain - perfect, recorded, recorded - perfect);
   EXPECT_LE(chain, perfect + 1.5);
+  EXPECT_LE(recorded, perfect + 1.5);
+  // One row per clip frame: every frame of the clip was recorded.
+  EXPECT_EQ(json_number(prefix + ".rec.json", "frames_scored"), json_number(prefix + ".rec.json", "frames_gt"));
   ::shm_unlink(("/" + shm + ".lock").c_str());
+  ::shm_unlink(("/" + shm2 + ".lock").c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedClips, Replay,

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 #include "proprio/core/clock.hpp"
@@ -89,6 +90,100 @@ std::optional<nlohmann::json> control_call(const std::string& socket_path, const
       return std::nullopt;
     }
     reply.append(buffer, static_cast<std::size_t>(n));
+  }
+}
+
+}  // namespace proprio::daemon
+
+namespace proprio::daemon {
+
+ControlConnection::~ControlConnection() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool ControlConnection::connect(const std::string& socket_path, std::string& error) {
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  if (socket_path.empty() || socket_path.size() >= sizeof addr.sun_path) {
+    error = "control socket path '" + socket_path + "' is empty or too long";
+    return false;
+  }
+  std::memcpy(addr.sun_path, socket_path.c_str(), socket_path.size() + 1);
+  fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const int err = errno;
+    error = "cannot connect to propriod at " + socket_path + ": " + std::strerror(err) + connect_hint(err);
+    return false;
+  }
+  socket_path_ = socket_path;
+  return true;
+}
+
+bool ControlConnection::send(const nlohmann::json& request, int fd, std::string& error) {
+  const std::string line = request.dump() + "\n";
+  std::size_t sent = 0;
+  while (sent < line.size()) {
+    iovec iov{const_cast<char*>(line.data() + sent), line.size() - sent};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+    if (fd >= 0 && sent == 0) {  // the descriptor rides on the line's first byte
+      msg.msg_control = control;
+      msg.msg_controllen = sizeof control;
+      cmsghdr* c = CMSG_FIRSTHDR(&msg);
+      c->cmsg_level = SOL_SOCKET;
+      c->cmsg_type = SCM_RIGHTS;
+      c->cmsg_len = CMSG_LEN(sizeof(int));
+      std::memcpy(CMSG_DATA(c), &fd, sizeof(int));
+    }
+    const ssize_t n = ::sendmsg(fd_, &msg, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = "cannot send to propriod at " + socket_path_ + ": " + std::strerror(errno);
+      return false;
+    }
+    sent += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::optional<nlohmann::json> ControlConnection::receive(int timeout_ms, std::string& error) {
+  error.clear();
+  const std::int64_t deadline_ns = monotonic_now_ns() + static_cast<std::int64_t>(timeout_ms) * kNsPerMs;
+  for (;;) {
+    if (const auto newline = buffer_.find('\n'); newline != std::string::npos) {
+      const std::string line = buffer_.substr(0, newline);
+      buffer_.erase(0, newline + 1);
+      nlohmann::json parsed = nlohmann::json::parse(line, nullptr, false);
+      if (parsed.is_discarded() || !parsed.is_object()) {
+        error = "propriod sent a reply that is not a JSON object: " + line;
+        return std::nullopt;
+      }
+      return parsed;
+    }
+    int wait_ms = -1;
+    if (timeout_ms >= 0) {
+      const std::int64_t left_ms = (deadline_ns - monotonic_now_ns()) / kNsPerMs;
+      if (left_ms <= 0) return std::nullopt;  // nothing yet; error stays empty
+      wait_ms = static_cast<int>(left_ms);
+    }
+    pollfd p{fd_, POLLIN, 0};
+    const int ready = ::poll(&p, 1, wait_ms);
+    if (ready < 0 && errno == EINTR) return std::nullopt;  // let the caller look at its signal flag
+    if (ready < 0) {
+      error = std::string("poll failed: ") + std::strerror(errno);
+      return std::nullopt;
+    }
+    if (ready == 0) return std::nullopt;
+    char chunk[4096];
+    const ssize_t n = ::recv(fd_, chunk, sizeof chunk, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = "propriod at " + socket_path_ + " closed the connection without replying";
+      return std::nullopt;
+    }
+    buffer_.append(chunk, static_cast<std::size_t>(n));
   }
 }
 

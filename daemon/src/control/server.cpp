@@ -1,4 +1,5 @@
 // ControlServer: one poll() thread owns the listening socket and every client; no locks.
+// Deferred replies are polled on the same thread (every 10 ms while any is pending).
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -8,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -21,6 +23,11 @@ struct ControlServer::Client {
   std::string in;
   std::string out;
   bool close_after_write = false;
+  bool gone = false;    // the peer hung up; pending replies are still polled to completion
+  int passed_fd = -1;   // descriptor received with the line being read (SCM_RIGHTS)
+  pid_t pid = 0;
+  uid_t uid = 0;
+  std::vector<DeferredReply> pending;
 };
 
 nlohmann::json control_error(std::string_view message) {
@@ -28,6 +35,41 @@ nlohmann::json control_error(std::string_view message) {
 }
 
 namespace {
+
+const nlohmann::json kNoJson;
+
+nlohmann::json normalized(nlohmann::json reply) {
+  if (!reply.is_object()) reply = nlohmann::json{{"result", std::move(reply)}};
+  if (!reply.contains("ok")) reply["ok"] = true;
+  return reply;
+}
+
+// recv() that also collects a descriptor sent with SCM_RIGHTS (extra ones are closed).
+ssize_t receive_with_fd(int socket, char* buffer, std::size_t size, int& passed_fd) {
+  iovec iov{buffer, size};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int) * 4)];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = ::recvmsg(socket, &msg, MSG_DONTWAIT | MSG_CMSG_CLOEXEC);
+  if (n < 0) return n;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_RIGHTS) continue;
+    const std::size_t count = (c->cmsg_len - CMSG_LEN(0)) / sizeof(int);
+    for (std::size_t i = 0; i < count; ++i) {
+      int fd = -1;
+      std::memcpy(&fd, CMSG_DATA(c) + i * sizeof(int), sizeof(int));
+      if (passed_fd < 0) {
+        passed_fd = fd;
+      } else {
+        ::close(fd);  // one descriptor per request
+      }
+    }
+  }
+  return n;
+}
 
 bool fill_address(const std::string& path, sockaddr_un& addr, std::string& error) {
   addr = {};
@@ -72,7 +114,19 @@ ControlServer::ControlServer() = default;
 ControlServer::~ControlServer() { stop(); }
 
 void ControlServer::on(std::string command, ControlHandler handler) {
+  handlers_[std::move(command)] = [h = std::move(handler)](ControlRequest& r)
+             -> std::variant<nlohmann::json, DeferredReply> { return h(r.json); };
+}
+
+void ControlServer::on_call(std::string command, ControlCallHandler handler) {
   handlers_[std::move(command)] = std::move(handler);
+}
+
+void ControlServer::drain(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (thread_.joinable() && busy_.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 bool ControlServer::start(const ControlServerOptions& options, std::string& error) {
@@ -130,19 +184,22 @@ void ControlServer::stop() {
   wake_fd_ = -1;
 }
 
-bool ControlServer::admit(int fd, std::string& refusal) {
+bool ControlServer::admit(int fd, std::string& refusal, Client& client) {
   std::string error;
   const auto peer = peer_credentials(fd, error);
   if (!peer) {
     refusal = "permission denied: " + error;
     return false;
   }
+  client.pid = peer->pid;
+  client.uid = peer->uid;
   if (allowed(peer->uid, peer->gid, peer->groups, options_.daemon_uid, options_.group)) return true;
   refusal = refusal_reason(peer->uid, options_.daemon_uid, options_.group);
   return false;
 }
 
-nlohmann::json ControlServer::handle_line(std::string_view line) const {
+std::variant<nlohmann::json, DeferredReply> ControlServer::dispatch(std::string_view line,
+                                                                   ControlRequest* context) const {
   const nlohmann::json request = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
   if (request.is_discarded()) {
     return control_error("request is not valid JSON; send one object per line, e.g. {\"cmd\":\"status\"}");
@@ -158,15 +215,30 @@ nlohmann::json ControlServer::handle_line(std::string_view line) const {
     return control_error("unknown command '" + cmd + "'; this propriod knows: " +
                          (known.empty() ? std::string("nothing yet") : known));
   }
-  nlohmann::json reply;
+  ControlRequest local{request};
+  ControlRequest& r = context != nullptr ? *context : local;
+  ControlRequest call{request, r.peer_pid, r.peer_uid, r.fd};
+  std::variant<nlohmann::json, DeferredReply> reply;
   try {
-    reply = it->second(request);
+    reply = it->second(call);
   } catch (const std::exception& e) {
-    return control_error("command '" + cmd + "' failed: " + e.what());
+    reply = control_error("command '" + cmd + "' failed: " + e.what());
   }
-  if (!reply.is_object()) reply = nlohmann::json{{"result", std::move(reply)}};
-  if (!reply.contains("ok")) reply["ok"] = true;
+  r.fd = call.fd;  // still set when the handler did not take it
+  if (auto* json = std::get_if<nlohmann::json>(&reply)) *json = normalized(std::move(*json));
   return reply;
+}
+
+nlohmann::json ControlServer::handle_line(std::string_view line) const {
+  const nlohmann::json none_json;
+  ControlRequest none{none_json};
+  auto reply = dispatch(line, &none);
+  if (auto* json = std::get_if<nlohmann::json>(&reply)) return std::move(*json);
+  DeferredReply& deferred = std::get<DeferredReply>(reply);
+  for (;;) {
+    if (auto done = deferred.poll(false)) return normalized(std::move(*done));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 void ControlServer::run() {
@@ -178,9 +250,11 @@ void ControlServer::run() {
     fds.push_back({listen_fd_, POLLIN, 0});
     for (const Client& c : clients) {
       const short events = static_cast<short>(c.out.empty() ? POLLIN : POLLOUT);
-      fds.push_back({c.fd, events, 0});
+      fds.push_back({c.gone ? -1 : c.fd, events, 0});  // a hung-up peer would wake poll() at once
     }
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
+    bool any_pending = false;
+    for (const Client& c : clients) any_pending = any_pending || !c.pending.empty();
+    if (::poll(fds.data(), fds.size(), any_pending ? 10 : -1) < 0) {
       if (errno == EINTR) continue;
       break;
     }
@@ -190,7 +264,7 @@ void ControlServer::run() {
     for (std::size_t i = 0; i < clients.size(); ++i) {
       Client& c = clients[i];
       const short revents = fds[i + 2].revents;
-      bool drop = (revents & (POLLERR | POLLNVAL)) != 0;
+      bool drop = c.gone || (revents & (POLLERR | POLLNVAL)) != 0;
       if (!drop && (revents & POLLOUT) != 0) {
         const ssize_t n = ::send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
         if (n > 0) c.out.erase(0, static_cast<std::size_t>(n));
@@ -199,14 +273,22 @@ void ControlServer::run() {
       }
       if (!drop && (revents & (POLLIN | POLLHUP)) != 0) {
         char buffer[4096];
-        const ssize_t n = ::recv(c.fd, buffer, sizeof buffer, MSG_DONTWAIT);
+        const ssize_t n = receive_with_fd(c.fd, buffer, sizeof buffer, c.passed_fd);
         if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
           drop = true;
         } else if (n > 0) {
           c.in.append(buffer, static_cast<std::size_t>(n));
           std::size_t newline;
           while ((newline = c.in.find('\n')) != std::string::npos) {
-            c.out += handle_line(std::string_view(c.in).substr(0, newline)).dump() + "\n";
+            ControlRequest context{kNoJson, c.pid, c.uid, c.passed_fd};
+            auto reply = dispatch(std::string_view(c.in).substr(0, newline), &context);
+            if (context.fd >= 0) ::close(context.fd);  // not taken by the handler
+            c.passed_fd = -1;
+            if (auto* json = std::get_if<nlohmann::json>(&reply)) {
+              c.out += json->dump() + "\n";
+            } else {
+              c.pending.push_back(std::move(std::get<DeferredReply>(reply)));
+            }
             c.in.erase(0, newline + 1);
           }
           if (c.in.size() > options_.max_line_bytes) {
@@ -217,12 +299,31 @@ void ControlServer::run() {
           }
         }
       }
-      if (drop) {
+      if (drop && !c.pending.empty()) c.gone = true;  // keep polling its replies, then close
+      for (std::size_t k = 0; k < c.pending.size();) {
+        std::optional<nlohmann::json> done;
+        try {
+          done = c.pending[k].poll(c.gone);
+        } catch (const std::exception& e) {
+          done = control_error(std::string("deferred reply failed: ") + e.what());
+        }
+        if (!done) {
+          ++k;
+          continue;
+        }
+        if (!c.gone) c.out += normalized(std::move(*done)).dump() + "\n";
+        c.pending.erase(c.pending.begin() + static_cast<std::ptrdiff_t>(k));
+      }
+      if (drop && c.pending.empty()) {
+        if (c.passed_fd >= 0) ::close(c.passed_fd);
         ::close(c.fd);
         c.fd = -1;
       }
     }
     std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
+    std::size_t busy = 0;
+    for (const Client& c : clients) busy += c.pending.size() + (c.out.empty() ? 0u : 1u);
+    busy_.store(busy);
 
     if ((fds[1].revents & POLLIN) != 0) {
       for (;;) {
@@ -231,7 +332,7 @@ void ControlServer::run() {
         Client c;
         c.fd = fd;
         std::string refusal;
-        if (!admit(fd, refusal)) {
+        if (!admit(fd, refusal, c)) {
           refused_.fetch_add(1, std::memory_order_relaxed);
           c.out = control_error(refusal).dump() + "\n";
           c.close_after_write = true;
@@ -244,7 +345,15 @@ void ControlServer::run() {
       }
     }
   }
-  for (const Client& c : clients) ::close(c.fd);
+  for (Client& c : clients) {
+    for (auto& p : c.pending) {
+      // Stopping: give every deferred reply its hang-up so it can release what it holds.
+      for (int i = 0; i < 200 && !p.poll(true); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (c.passed_fd >= 0) ::close(c.passed_fd);
+    ::close(c.fd);
+  }
+  busy_.store(0);
 }
 
 }  // namespace proprio::daemon

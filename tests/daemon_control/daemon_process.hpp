@@ -1,0 +1,48 @@
+// A propriod child process for the control tests: its own control socket, shm name and
+// scratch folder; started with extra arguments, stopped with SIGTERM.
+#pragma once
+
+#include <sys/types.h>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace proprio::test {
+
+std::string shared_dir();  // ../shared (data + tools), from the build
+bool exists(const std::string& path);
+std::string read_text(const std::string& path);
+// Runs a shell command; returns its exit status and fills `output` with stdout+stderr.
+int run(const std::string& command, std::string& output);
+
+class Daemon {
+ public:
+  Daemon();   // makes the scratch folder
+  ~Daemon();  // stops the daemon, removes the folder
+
+  // Starts propriod with `args` (plus --shm and --control-socket); waits for the socket.
+  [[nodiscard]] bool start(const std::vector<std::string>& args, double wait_s = 20.0);
+  // SIGTERM, then its exit status (-1 if it had to be killed).
+  int stop(double wait_s = 20.0);
+  // Waits for the process to end by itself (deterministic runs); its exit status or -1.
+  int wait_exit(double wait_s);
+
+  [[nodiscard]] std::optional<nlohmann::json> call(const nlohmann::json& request, int timeout_ms = 5000) const;
+  // `proprio ARGS --socket S`, its exit status; output gets stdout+stderr.
+  int proprio(const std::string& args, std::string& output) const;
+
+  [[nodiscard]] const std::string& dir() const { return dir_; }
+  [[nodiscard]] const std::string& socket() const { return socket_; }
+  [[nodiscard]] const std::string& shm() const { return shm_; }
+  [[nodiscard]] std::string log() const { return read_text(dir_ + "/propriod.log"); }
+  [[nodiscard]] pid_t pid() const { return pid_; }
+
+ private:
+  std::string dir_, socket_, shm_;
+  pid_t pid_ = -1;
+  int runs_ = 0;
+};
+
+}  // namespace proprio::test
