@@ -70,12 +70,16 @@ int record_main(int argc, char** argv) {
   std::string error;
   nlohmann::json request{{"cmd", "record"}, {"action", "start"}, {"format", format}};
   if (seconds > 0) request["seconds"] = seconds;
-  if (!connection.connect(socket_path, error) || !connection.send(request, fd, error)) {
+  if (!connection.connect(socket_path, error)) {
     ::close(fd);
     discard();
     std::fprintf(stderr, "proprio: %s\n", error.c_str());
     return 3;
   }
+  // A refused peer gets its reply and a closed socket before the request is read: a failed
+  // send still leaves that reply to read.
+  std::string send_error;
+  const bool sent = connection.send(request, fd, send_error);
   ::close(fd);  // propriod holds its own copy now
 
   struct sigaction sa {};
@@ -92,10 +96,11 @@ int record_main(int argc, char** argv) {
         return 3;
       }
     }
-    auto reply = connection.receive(stop_sent ? 10000 : -1, error);
+    auto reply = connection.receive(stop_sent ? 10000 : sent ? -1 : 2000, error);
     if (!reply) {
-      if (!error.empty()) {
-        std::fprintf(stderr, "proprio: %s\n", error.c_str());
+      if (!error.empty() || !sent) {
+        if (!sent) discard();  // never started; a broken recording keeps what was written
+        std::fprintf(stderr, "proprio: %s\n", (error.empty() ? send_error : error).c_str());
         return 3;
       }
       if (stop_sent && !g_interrupted.exchange(false)) {

@@ -131,7 +131,7 @@ void SolverCommands::push(std::int64_t key, double time_s, const ik::BodyOutput&
   if (!begun_) {
     // The BVH header takes the body of the first recorded frame (a replay calibrates on the
     // T-pose before the clip's first frame).
-    recorder_->begin(rest_positions(*solver_), options_.frame_time_s);
+    recorder_->begin(rest_positions(*solver_), options_.frame_time_s, !options_.deterministic && !options_.keyed_by_clip);
     begun_ = true;
   }
   frame_.key = key;

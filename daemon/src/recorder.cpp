@@ -57,10 +57,12 @@ Recorder::~Recorder() {
   if (writer_.joinable()) writer_.join();
 }
 
-void Recorder::begin(const std::array<glm::vec3, ik::kBoneCount>& rest_model_m, double frame_time_s) noexcept {
+void Recorder::begin(const std::array<glm::vec3, ik::kBoneCount>& rest_model_m, double frame_time_s,
+                     bool measured) noexcept {
   if (begun_.load(std::memory_order_relaxed)) return;
   rest_model_m_ = rest_model_m;
   frame_time_s_ = frame_time_s > 0.0 ? frame_time_s : 0.002;
+  measured_frame_time_ = measured;
   begun_.store(true, std::memory_order_release);
 }
 
@@ -100,7 +102,7 @@ void Recorder::writer_loop() {
     }
   }
   std::int64_t last_key = INT64_MIN;
-  double first_time_s = -1.0;
+  double first_time_s = -1.0, last_time_s = 0.0;
   std::uint64_t written = 0;
   std::array<double, ik::io::kBvhChannelCount> channels{};
   const auto write = [&](const RecordedFrame& f) {
@@ -111,6 +113,7 @@ void Recorder::writer_loop() {
       return;
     }
     last_key = f.key;
+    last_time_s = f.time_s;
     if (format_ == RecordFormat::joints_csv) {
       ik::io::WriteJointRow(out, static_cast<int>(f.key), f.time_s, f.body, f.diag);
     } else {
@@ -133,6 +136,13 @@ void Recorder::writer_loop() {
     const auto field = ik::io::BvhFrameCountField(written);
     if (::pwrite(fd_, field.data(), field.size(), count_field) != static_cast<ssize_t>(field.size())) {
       error_ = std::string("cannot write the BVH frame count: ") + std::strerror(errno);
+    }
+    if (measured_frame_time_ && written > 1 && error_.empty()) {
+      const auto time = ik::io::BvhFrameTimeField((last_time_s - first_time_s) / static_cast<double>(written - 1));
+      const off_t at = count_field + static_cast<off_t>(ik::io::kBvhFrameTimeOffset);
+      if (::pwrite(fd_, time.data(), time.size(), at) != static_cast<ssize_t>(time.size())) {
+        error_ = std::string("cannot write the BVH frame time: ") + std::strerror(errno);
+      }
     }
   }
   if (std::fclose(out) != 0 && error_.empty()) error_ = std::string("closing failed: ") + std::strerror(errno);

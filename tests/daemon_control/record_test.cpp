@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <grp.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -225,7 +227,9 @@ TEST(RecordRealTime, CtrlCStopsAndTheBvhIsComplete) {
   ASSERT_TRUE(clip) << error;
   EXPECT_EQ(clip->frame_count(), frames);
   EXPECT_NE(read_text(out).find("Frames: " + std::to_string(frames) + " "), std::string::npos);
-  EXPECT_NEAR(clip->frame_time_s, 0.002, 1e-9);  // the solver's 500 Hz
+  // The measured mean period of the solver's ticks (500 Hz nominal; a busy machine ticks less).
+  EXPECT_GT(clip->frame_time_s, 0.0019);
+  EXPECT_LT(clip->frame_time_s, 0.0035);
   EXPECT_EQ(d.stop(), 0);
 }
 
@@ -273,6 +277,50 @@ TEST(RecordErrors, EachBadRequestGetsOneLineAndLosesNothing) {
   EXPECT_EQ(wait_pid(running, 20.0), 0) << read_text(log);
   EXPECT_NE(read_text(log).find("recorded "), std::string::npos) << read_text(log);
   EXPECT_GT(read_csv_rows(first).size(), 50u);
+  EXPECT_EQ(d.stop(), 0);
+}
+
+// A descriptor from a peer that fails the SO_PEERCRED check is never used: the refusal
+// comes first and the file stays empty.
+TEST(RecordErrors, AnotherUsersRecordingIsRefusedBeforeTheFileIsTouched) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to fork a child of another uid; run the suite as root (CI does)";
+  Daemon d;
+  ASSERT_TRUE(d.start({"--fake=idle"})) << d.log();
+  ASSERT_EQ(::chmod(d.dir().c_str(), 0777), 0);
+  ASSERT_EQ(::chmod(d.socket().c_str(), 0666), 0);  // only the peer check decides
+  const std::string out = d.dir() + "/other.csv";
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    const gid_t none[] = {54321};
+    if (::setgroups(1, none) != 0 || ::setgid(54321) != 0 || ::setuid(54321) != 0) ::_exit(99);
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    daemon::ControlConnection c;
+    std::string error, text;
+    if (fd < 0 || !c.connect(d.socket(), error)) {
+      text = "ERROR: " + error;
+    } else {
+      (void)c.send({{"cmd", "record"}}, fd, error);  // may meet the closed socket: the reply is there
+      auto reply = c.receive(5000, error);
+      text = reply ? reply->dump() : "ERROR: " + error;
+    }
+    [[maybe_unused]] const ssize_t n = ::write(fds[1], text.data(), text.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string reply;
+  char buffer[1024];
+  ssize_t n;
+  while ((n = ::read(fds[0], buffer, sizeof buffer)) > 0) reply.append(buffer, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_NE(reply.find("permission denied: uid 54321 is not root"), std::string::npos) << reply;
+  struct stat st {};
+  ASSERT_EQ(::stat(out.c_str(), &st), 0);
+  EXPECT_EQ(st.st_size, 0);
+  EXPECT_EQ(d.log().find("propriod: recording"), std::string::npos) << d.log();
   EXPECT_EQ(d.stop(), 0);
 }
 

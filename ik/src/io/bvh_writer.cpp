@@ -121,7 +121,10 @@ long WriteBvhHeader(std::FILE* out, const std::array<glm::vec3, kBoneCount>& res
   const long field = std::ftell(out);
   const auto blank = BvhFrameCountField(0);
   std::fwrite(blank.data(), 1, blank.size(), out);
-  std::fprintf(out, "\nFrame Time: %.9f\n", frame_time_s);
+  const auto time = BvhFrameTimeField(frame_time_s);
+  std::fputs("\nFrame Time: ", out);
+  std::fwrite(time.data(), 1, time.size(), out);
+  std::fputc('\n', out);
   if (std::ferror(out) || start < 0 || field < 0) return -1;
   return field - start;
 }
@@ -132,6 +135,15 @@ std::array<char, kBvhFrameCountWidth> BvhFrameCountField(std::uint64_t frames) n
   char digits[24];
   const int n = std::snprintf(digits, sizeof digits, "%llu", static_cast<unsigned long long>(frames));
   std::memcpy(field.data(), digits, std::min<std::size_t>(static_cast<std::size_t>(n), field.size()));
+  return field;
+}
+
+std::array<char, kBvhFrameTimeWidth> BvhFrameTimeField(double frame_time_s) noexcept {
+  std::array<char, kBvhFrameTimeWidth> field{};
+  const double t = std::clamp(frame_time_s, 1e-9, 9.999999999);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9f", t);
+  std::memcpy(field.data(), text, field.size());
   return field;
 }
 

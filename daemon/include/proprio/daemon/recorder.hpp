@@ -44,8 +44,9 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   // Solver thread. begin() once, before the first push: the rest pose for the BVH header and
-  // the time between frames.
-  void begin(const std::array<glm::vec3, ik::kBoneCount>& rest_model_m, double frame_time_s) noexcept;
+  // the time between frames; `measured`: the BVH gets the mean period of the recorded frames
+  // instead (real time, where ticks are not exactly 1/rate apart).
+  void begin(const std::array<glm::vec3, ik::kBoneCount>& rest_model_m, double frame_time_s, bool measured) noexcept;
   // False when the frame was dropped (queue full and !wait, or the recording is finishing).
   bool push(const RecordedFrame& frame, bool wait) noexcept;
 
@@ -71,6 +72,7 @@ class Recorder {
   double seconds_;
   std::array<glm::vec3, ik::kBoneCount> rest_model_m_{};
   double frame_time_s_ = 0.002;
+  bool measured_frame_time_ = false;
   std::atomic<bool> begun_{false};
   std::atomic<bool> finishing_{false};
   std::atomic<bool> done_{false};

@@ -29,12 +29,19 @@ inline constexpr std::size_t kBvhChannelCount = 6 + 3 * (kBoneCount - 1);
 // Width of the frame-count field written by WriteBvhHeader (filled in later with pwrite).
 inline constexpr std::size_t kBvhFrameCountWidth = 12;
 
+// The frame time (seconds, "%.9f", below 10 s) is a fixed-width field too, this many bytes
+// after the start of the frame-count field, so a recorder can write the measured one at the end.
+inline constexpr std::size_t kBvhFrameTimeOffset = kBvhFrameCountWidth + 13;  // "\nFrame Time: "
+inline constexpr std::size_t kBvhFrameTimeWidth = 11;
+
 // Writes HIERARCHY and the MOTION preamble with a blank frame-count field. Returns the byte
 // offset of that field from the start of what this call wrote (-1 on a write error).
 long WriteBvhHeader(std::FILE* out, const std::array<glm::vec3, kBoneCount>& rest_model_m, double frame_time_s);
 
 // The frame-count field: the number left-aligned, padded with spaces to kBvhFrameCountWidth.
 [[nodiscard]] std::array<char, kBvhFrameCountWidth> BvhFrameCountField(std::uint64_t frames) noexcept;
+// The frame-time field ("%.9f", clamped to 0 < t < 10 s).
+[[nodiscard]] std::array<char, kBvhFrameTimeWidth> BvhFrameTimeField(double frame_time_s) noexcept;
 
 struct BvhFrameJob {
   // Inputs.
