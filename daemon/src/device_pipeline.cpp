@@ -70,6 +70,14 @@ void DevicePipeline::set_connected(bool connected) noexcept {
     state_.status &= ~(PROPRIO_SHM_DEV_CONNECTED | PROPRIO_SHM_DEV_ORIENTATION_TRACKED |
                        PROPRIO_SHM_DEV_POSITION_TRACKED);
     clock_.reset();  // a replugged device restarts its tick counter
+    // ...and its new session's parser restarts device time: the filter would drop every sample
+    // until time passed the old stream's. Restart it from gravity, keeping the learned bias;
+    // the next tracked pose sets the heading again at once.
+    const glm::vec3 bias = filter_.bias_radps();
+    const float sigma = filter_.bias_sigma_radps();
+    filter_.reset();
+    filter_.set_bias(bias, sigma);
+    heading_fixed_ = false;
   }
 }
 

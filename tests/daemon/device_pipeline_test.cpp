@@ -84,3 +84,34 @@ TEST(DevicePipeline, ImuMountedRotatedInsideTheDeviceIsUndone) {
 }
 
 }  // namespace
+
+namespace {
+
+// A replugged device gets a new session whose parser starts device time again near zero: the
+// pipeline must fuse those samples (not drop them as out of order) and keep the learned bias.
+TEST(DevicePipeline, ReplugWithDeviceTimeStartingOverIsFusedAgain) {
+  DevicePipelineConfig cfg;
+  cfg.use_magnetometer = false;
+  DevicePipeline p(cfg);
+  proprio::drivers::ImuSample s;
+  s.acc_mps2 = {0.0f, 0.0f, 9.81f};
+  s.gyr_radps = {0.01f, 0.0f, 0.0f};
+  for (int i = 0; i < 3000; ++i) {
+    s.t_ns = 5'000'000'000 + std::int64_t{i} * 1'000'000;
+    p.push_sample(s, s.t_ns);
+  }
+  const glm::vec3 bias = p.filter().bias_radps();
+  p.set_connected(false);
+  EXPECT_FALSE(p.state().status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED);
+  p.set_connected(true);
+  const std::uint64_t before = p.state().samples;
+  for (int i = 0; i < 100; ++i) {
+    s.t_ns = 1'000'000 + std::int64_t{i} * 1'000'000;  // the new session's device time
+    p.push_sample(s, 9'000'000'000 + s.t_ns);
+  }
+  EXPECT_EQ(p.state().samples, before + 100);
+  EXPECT_TRUE(p.state().status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED);
+  EXPECT_NEAR(p.filter().bias_radps().x, bias.x, 1e-4f) << "the learned bias survives a replug";
+}
+
+}  // namespace

@@ -468,7 +468,9 @@ void DeviceHub::update_snapshot(std::int64_t now_ns) {
     const double dt = last_rate_ns_ > 0 ? static_cast<double>(now_ns - last_rate_ns_) * 1e-9 : 0.0;
     for (std::size_t i = 0; i < kRoleCount; ++i) {
       const std::uint64_t n = readers_[i]->reports.load(std::memory_order_relaxed);
-      const double rate = dt > 0 && n >= last_reports_[i] ? static_cast<double>(n - last_reports_[i]) / dt : 0.0;
+      // A new session counts from zero again.
+      const std::uint64_t base = n >= last_reports_[i] ? last_reports_[i] : 0;
+      const double rate = dt > 0 ? static_cast<double>(n - base) / dt : 0.0;
       last_reports_[i] = n;
       std::lock_guard lock(mutex_);
       rates_[i] = rate;
