@@ -45,7 +45,9 @@ TEST(Mailbox, ConcurrentReaderNeverSeesAMixOfTwoStores) {
     }
   });
   Wide v{};
-  for (std::uint64_t i = 1; i <= 200'000; ++i) {
+  // At least 200 000 stores, and on until the reader got some loads in between (on a busy
+  // machine it may not even have started before the first 200 000 are done).
+  for (std::uint64_t i = 1; i <= 200'000 || (loads.load() < 1000 && i < 200'000'000); ++i) {
     for (auto& x : v.words) x = i;
     box.store(v);
   }
