@@ -2,6 +2,7 @@
 proprio_add_gtest(NAME ik_limbs_test SOURCES two_bone_ik_test.cpp arm_sweep_test.cpp fabrik_test.cpp
   LIBS proprio_ik)
 proprio_add_gtest(NAME ik_body_test SOURCES calibration_test.cpp heading_test.cpp feet_test.cpp
-  naive_placement_test.cpp pelvis_test.cpp solver_teleport_test.cpp LIBS proprio_ik)
+  naive_placement_test.cpp pelvis_test.cpp solver_teleport_test.cpp solver_posture_frame_test.cpp
+  LIBS proprio_ik)
 proprio_add_gtest(NAME ik_regression_test SOURCES regression_test.cpp LIBS proprio_ik
   LABELS "regression" TIMEOUT 600)

@@ -155,7 +155,10 @@ TEST(Feet, WalkingStepsFollowTheHeadBob) {
       if (was_planted[s] && !planted && tw > 2.0f) {  // a lift, once the period is known
         ++lifts_checked;
         const float since_min = std::fmod(tw, kPeriod);
-        if (since_min < 0.05f) ++lifts_on_minimum;  // within ~4 frames of the minimum
+        // Within ~6 frames of a minimum: the bob's detection lags it by ~4 frames (40 ms
+        // low-pass), and a trailing leg at full stretch may lift just before it, where
+        // the hips are lowest (an upright walker's pelvis stays under the neck).
+        if (std::min(since_min, kPeriod - since_min) < 0.07f) ++lifts_on_minimum;
       }
       if (was_planted[s] && !planted) {
         ++lifts;
@@ -171,6 +174,36 @@ TEST(Feet, WalkingStepsFollowTheHeadBob) {
   EXPECT_GE(alternations, lifts - 2) << "the feet alternate";
   EXPECT_GT(min_land_ahead_m, 0.05f) << "a walking foot lands ahead of the pelvis";
   for (int s = 0; s < 2; ++s) EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
+}
+
+// A walker's head bobs a few cm each step; that comes from the legs, not from bending, so
+// the pelvis stays under the neck instead of dropping back over the lagging feet.
+float MaxPelvisLagWhileWalking(const BodySolverConfig& cfg) {
+  BodySolver solver(cfg);
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  constexpr float kPeriod = 0.55f, kSpeed = 1.2f;
+  glm::vec3 head{0.0f, b.head_joint_height_m, 0.0f};
+  float max_lag_m = 0.0f;
+  for (int f = 0; f < 450; ++f) {  // 1 s still, then 4 s of walking
+    const float tw = static_cast<float>(f) / 90.0f - 1.0f;
+    if (tw > 0.0f) head.z -= kSpeed / 90.0f;
+    head.y = b.head_joint_height_m - (tw > 0.0f ? 0.025f + 0.025f * std::cos(6.2831853f * tw / kPeriod) : 0.0f);
+    EXPECT_TRUE(solver.Run(Frame(f, head, b), out));
+    const glm::vec3 pelvis = out.joints_world[index(Bone::hips)].position_m;
+    const glm::vec3 neck = out.joints_world[index(Bone::neck)].position_m;
+    if (tw > 1.0f) max_lag_m = std::max(max_lag_m, pelvis.z - neck.z);  // walking towards -z
+  }
+  return max_lag_m;
+}
+
+TEST(Feet, WalkingBobDoesNotBendTheBody) {
+  BodySolverConfig off = MarkerConfig();
+  off.walk_upright_max_drop = 0.0f;  // the old rule: a lower neck means a bent trunk
+  const float lag_m = MaxPelvisLagWhileWalking(MarkerConfig());
+  const float lag_off_m = MaxPelvisLagWhileWalking(off);
+  EXPECT_LT(lag_m, 0.03f) << "the pelvis stays under the neck of an upright walker";
+  EXPECT_GT(lag_off_m, lag_m + 0.03f) << "without the rule the bob bends the body (the test's contrast)";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -51,6 +52,7 @@ void BodySolver::SetProfile(const BodyProfile& profile, std::int64_t t_ns) noexc
 void BodySolver::Reset() noexcept {
   heading_ = PelvisHeadingFilter(cfg_.heading);
   classifier_.Reset();
+  paper_frame_ = posture::HeadOnlyBodyFrame{};
   tpose_.Reset();
   stepper_.Reset();
   for (auto& a : arms_) a.Reset();
@@ -142,13 +144,33 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   pi.head_world_m = head;
   pi.heading_rad = heading;
   pi.head_world_valid = true;
+  if (cfg_.posture_mode != PostureMode::improved) {
+    posture::ClipFrame cf;
+    cf.time_s = static_cast<double>(in.t_ns) * 1e-9;
+    cf.head_m = head;
+    cf.head_q = q_head;
+    cf.left_hand_m = hand_ok[0] ? wrist[0] : glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    cf.right_hand_m = hand_ok[1] ? wrist[1] : glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    pi = paper_frame_.Make(cf, b.head_joint_height_m, has_last_ ? posture_.state : Posture::stand);
+  }
   classifier_.Run(pi, posture_);
 
   // How upright the trunk must be for this neck height (1: standing/walking, 0: bent ~35
   // deg or more). An upright body stands over its pelvis, a bent one over its feet.
   const float cos_lo = cfg_.upright_cos_lo, cos_hi = cfg_.upright_cos_hi;
-  const float upright = std::clamp(
+  const float trunk_upright = std::clamp(
       (neck.y - (b.pelvis_height_m + trunk * cos_lo)) / (trunk * (cos_hi - cos_lo)), 0.0f, 1.0f);
+  float upright = trunk_upright;
+  if (has_last_ && cfg_.walk_upright_max_drop > 0.0f) {
+    const float speed_mps = glm::length(neck_velocity_mps_);
+    const float walk = std::clamp((speed_mps - cfg_.walk_upright_lo_mps * scale) /
+                                      std::max((cfg_.walk_upright_hi_mps - cfg_.walk_upright_lo_mps) * scale, 1e-3f),
+                                  0.0f, 1.0f);
+    // Faded out over the last half of the allowed drop, so a walker who crouches eases into it.
+    const float drop = std::max(b.pelvis_height_m + trunk - neck.y, 0.0f) / trunk;
+    const float near_standing = std::clamp(2.0f * (1.0f - drop / cfg_.walk_upright_max_drop), 0.0f, 1.0f);
+    upright = std::max(upright, walk * near_standing);
+  }
 
   // 5. Pelvis from the neck and the posture; walking (upright, feet lagging) is not a lean.
   PelvisInput pin;

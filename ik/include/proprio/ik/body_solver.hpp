@@ -13,6 +13,7 @@
 #include "proprio/ik/pelvis_heading.hpp"
 #include "proprio/ik/pelvis_placement.hpp"
 #include "proprio/ik/posture/classifier.hpp"
+#include "proprio/ik/posture/clip_eval.hpp"
 #include "proprio/ik/skeleton.hpp"
 #include "proprio/ik/teleport.hpp"
 #include "proprio/ik/tpose_calibration.hpp"
@@ -37,6 +38,12 @@ struct BodySolverConfig {
   // counts as fully bent (0) and fully upright (1). An upright body stands over its pelvis.
   float upright_cos_lo = 0.82f;  // ~35 deg
   float upright_cos_hi = 0.97f;  // ~14 deg
+  // A walker is upright: the head's bob in gait (a few cm each step) comes from the legs,
+  // not from the trunk bending. From lo to hi travel speed the body counts as upright
+  // whatever the neck's height, as long as the neck is within walk_max_drop of standing.
+  float walk_upright_lo_mps = 0.4f;
+  float walk_upright_hi_mps = 0.8f;
+  float walk_upright_max_drop = 0.2f;  // share of the trunk length (0 = off); gait bob is ~0.1
   float posture_bias_smoothing_s = 0.3f;  // easing of the posture state's effect on the pelvis
   TeleportParams teleport{};
 };
@@ -74,6 +81,10 @@ class BodySolver {
   Calibration calibration_{};
   PelvisHeadingFilter heading_;
   PostureClassifier classifier_;
+  // The paper's modes read the head in the frame the paper means: origin under where the
+  // user stands (re-centred after a step), heading from the head (the posture harness's own
+  // frame, so the standalone and in-solver scores agree). The improved mode reads the world.
+  posture::HeadOnlyBodyFrame paper_frame_{};
   TPoseDetector tpose_;
   FootStepper stepper_;
   std::array<ArmSolver, 2> arms_;
