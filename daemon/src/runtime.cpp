@@ -299,6 +299,10 @@ struct Runtime::Impl {
 };
 
 std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::string& error) {
+  if (options.deterministic && !options.fake) {
+    error = "--deterministic steps fake devices in motion time; add --fake or --fake-replay";
+    return nullptr;
+  }
   std::unique_ptr<fake::MotionSource> motion;
   const fake::BvhMotionSource* clip = nullptr;
   fake::BvhReplayOptions replay_options;
