@@ -203,6 +203,8 @@ TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
   const std::int64_t t_back = wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 1); }, 3.0);
   ASSERT_GT(t_back, 0) << "the replugged controller never came back\n" << read_file(d.log);
   EXPECT_LT(t_back - t_replug, 1'000'000'000) << "reopened after " << (t_back - t_replug) / 1'000'000 << " ms";
+  std::printf("hotplug: unplug visible in the ring after %.2f ms, replug after %.1f ms\n",
+              static_cast<double>(t_marked - t_unplug) * 1e-6, static_cast<double>(t_back - t_replug) * 1e-6);
   proprio_shm_frame back{};
   ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) {
               return connected(f, 1) && (f.devices[1].status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED) &&
