@@ -2,12 +2,14 @@
 #include "proprio/daemon/shm_writer.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string_view>
@@ -96,7 +98,13 @@ std::unique_ptr<ShmWriter> ShmWriter::create(const ShmWriterOptions& options, st
   // One writer per name: an flock in /dev/shm beside the segment; the kernel drops it
   // when the owner dies, so a crash never leaves the name locked.
   const std::string lock_path = "/dev/shm/" + options.name + ".lock";
-  w->lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  w->lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  bool lock_writable = w->lock_fd_ >= 0;
+  if (w->lock_fd_ < 0 && errno == EACCES) {
+    // Another user's lock file, left by their clean stop (the system unit vs the user unit):
+    // sticky /dev/shm lets us neither write nor remove it, but flock needs only a descriptor.
+    w->lock_fd_ = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  }
   if (w->lock_fd_ < 0) {
     error = "cannot open lock " + lock_path + ": " + std::strerror(errno);
     return nullptr;
@@ -104,12 +112,15 @@ std::unique_ptr<ShmWriter> ShmWriter::create(const ShmWriterOptions& options, st
   if (::flock(w->lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     char pid_text[32] = {};
     const ssize_t n = ::pread(w->lock_fd_, pid_text, sizeof pid_text - 1, 0);
-    error = "another writer (pid " + std::string(n > 0 ? pid_text : "?") + ") already publishes '" +
-            options.name + "': stop it first (systemctl stop propriod)";
+    // The pid is only a hint: a lock taken through a read-only descriptor could not write it.
+    const long pid = n > 0 ? std::strtol(pid_text, nullptr, 10) : 0;
+    const bool alive = pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+    error = "another writer" + (alive ? " (pid " + std::to_string(pid) + ")" : std::string()) +
+            " already publishes '" + options.name + "': stop it first (systemctl stop propriod)";
     return nullptr;
   }
-  const std::string pid_text = std::to_string(::getpid());
-  if (::ftruncate(w->lock_fd_, 0) == 0) {
+  if (lock_writable && ::ftruncate(w->lock_fd_, 0) == 0) {
+    const std::string pid_text = std::to_string(::getpid());
     [[maybe_unused]] const ssize_t n = ::pwrite(w->lock_fd_, pid_text.data(), pid_text.size(), 0);
   }
 

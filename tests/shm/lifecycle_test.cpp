@@ -174,6 +174,37 @@ TEST(ShmLifecycle, ASecondWriterIsRefusedWithTheOwnersPid) {
   EXPECT_EQ(proprio::test::wait_child(child), 0);
 }
 
+// The system unit (user proprio) stops cleanly and leaves its lock file; the user unit
+// (another uid) cannot write or unlink it in sticky /dev/shm but must still be able to lock it.
+TEST(ShmLifecycle, AnotherUsersLeftoverLockDoesNotStopTheNextWriter) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to test as another user";
+  SegmentName name;
+  const pid_t first = proprio::test::spawn([&] {
+    auto w = make_writer(name);
+    return w ? 0 : 1;  // closes cleanly: segment removed, lock file (root, 0644) kept
+  });
+  ASSERT_EQ(proprio::test::wait_child(first), 0);
+  const std::string lock = "/dev/shm/" + name.str() + ".lock";
+  ASSERT_EQ(::access(lock.c_str(), F_OK), 0) << "the first writer should leave its lock file";
+  const pid_t other_user = proprio::test::spawn([&] {
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0) return 3;
+    if (::access(lock.c_str(), W_OK) == 0) return 4;  // the situation under test
+    std::string error;
+    ShmWriterOptions options;
+    options.name = name.str();
+    auto writer = ShmWriter::create(options, error);
+    if (!writer) return 1;
+    // Still exclusive: a second writer (another open file description) is refused, and the
+    // stale pid in the file is not named as the owner.
+    std::string second_error;
+    if (ShmWriter::create(options, second_error)) return 2;
+    if (second_error.find("already publishes") == std::string::npos) return 5;
+    return second_error.find("(pid ") == std::string::npos ? 0 : 6;
+  });
+  EXPECT_EQ(proprio::test::wait_child(other_user), 0);
+  ::unlink(lock.c_str());
+}
+
 TEST(ShmLifecycle, AnIncompatibleLeftoverIsClosedAndReplaced) {
   SegmentName name;
   int ready[2];
