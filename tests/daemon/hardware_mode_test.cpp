@@ -19,25 +19,12 @@
 
 #include "proprio/daemon/control.hpp"
 #include "proprio/shm.h"
+#include "process_util.hpp"
 
 namespace {
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-std::string read_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) return {};
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  std::fclose(f);
-  return text;
-}
+using proprio::test::now_ns;
+using proprio::test::read_file;
 
 TEST(HardwareMode, StartsWithoutDevicesPublishesHeartbeatsAndWaitsForAHeadset) {
   const std::string tag = std::to_string(::getpid());

@@ -16,32 +16,13 @@
 #include <thread>
 
 #include "proprio/shm.h"
+#include "process_util.hpp"
 
 namespace {
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-std::string read_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) return {};
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  std::fclose(f);
-  return text;
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  ASSERT_NE(f, nullptr);
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-}
+using proprio::test::now_ns;
+using proprio::test::read_file;
+using proprio::test::write_file;
 
 bool wait_for(proprio_shm_reader* r, const std::function<bool(const proprio_shm_frame&)>& pred, double seconds) {
   const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
