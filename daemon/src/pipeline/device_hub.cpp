@@ -137,22 +137,7 @@ void DeviceHub::start(std::string& warning) {
       }
     }
   }
-  {
-    std::vector<Posted> posted;
-    {
-      std::lock_guard lock(mutex_);
-      posted.swap(posted_);
-    }
-    for (auto& p : posted) {
-      if (p.add && filtered(p.identity, p.key)) {
-        filtered_posts_.push_back(p);
-      } else if (p.add) {
-        manager_->add(p.identity, p.key, now);
-      } else {
-        manager_->remove_path(p.identity.path, now);
-      }
-    }
-  }
+  apply_posted(now);
   sync(now);
   for (auto& r : readers_) r->thread = std::thread([this, &r] { reader_loop(*r); });
   hotplug_thread_ = std::thread([this] { hotplug_loop(); });
@@ -501,6 +486,27 @@ void DeviceHub::update_snapshot(std::int64_t now_ns) {
   snapshot_reader_ = std::move(readers);
 }
 
+// Adds and removes posted from other threads (fake devices, tests). A reader holding the
+// slot's session lets go first (nothing is leased yet when start() calls this).
+void DeviceHub::apply_posted(std::int64_t now_ns) {
+  std::vector<Posted> posted;
+  {
+    std::lock_guard lock(mutex_);
+    posted.swap(posted_);
+  }
+  for (auto& p : posted) {
+    if (p.add && filtered(p.identity, p.key)) {
+      filtered_posts_.push_back(p);
+    } else if (p.add) {
+      revoke_slots([&](const drivers::DeviceSlot& s) { return s.key == p.key; });
+      manager_->add(p.identity, p.key, now_ns);
+    } else {
+      revoke_slots([&](const drivers::DeviceSlot& s) { return s.identity.path == p.identity.path; });
+      manager_->remove_path(p.identity.path, now_ns);
+    }
+  }
+}
+
 void DeviceHub::hotplug_loop() {
   while (!stop_.load()) {
     pollfd fds[2] = {{wake_fd_, POLLIN, 0}, {-1, POLLIN, 0}};
@@ -518,24 +524,7 @@ void DeviceHub::hotplug_loop() {
       drivers::HotplugEvent event;
       while (monitor_->udev->receive(event)) handle_udev(event, now);
     }
-    std::vector<Posted> posted;
-    {
-      std::lock_guard lock(mutex_);
-      posted.swap(posted_);
-    }
-    for (auto& p : posted) {
-      if (p.add && filtered(p.identity, p.key)) {
-        filtered_posts_.push_back(p);
-        continue;
-      }
-      if (p.add) {
-        revoke_slots([&](const drivers::DeviceSlot& s) { return s.key == p.key; });
-        manager_->add(p.identity, p.key, now);
-      } else {
-        revoke_slots([&](const drivers::DeviceSlot& s) { return s.identity.path == p.identity.path; });
-        manager_->remove_path(p.identity.path, now);
-      }
-    }
+    apply_posted(now);
     std::optional<DeviceFilter> filter;
     {
       std::lock_guard lock(mutex_);

@@ -113,6 +113,7 @@ class DeviceHub {
 
   void reader_loop(Reader& r);
   void hotplug_loop();
+  void apply_posted(std::int64_t now_ns);
   void handle_udev(const drivers::HotplugEvent& event, std::int64_t now_ns);
   void revoke(Reader& r);
   void revoke_slots(const std::function<bool(const drivers::DeviceSlot&)>& affected);
