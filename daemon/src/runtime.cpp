@@ -606,6 +606,7 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
       period_ns = p;
       schedule = SolverSchedule(monotonic_now_ns(), p, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(p)));
       m.rate_hz.store(1e9 / static_cast<double>(p));
+      m.writer->set_publish_rate(static_cast<std::uint32_t>(std::lround(1e9 / static_cast<double>(p))));
       std::fprintf(stderr, "propriod: solver rate now %.0f Hz\n", 1e9 / static_cast<double>(p));
     }
     if (schedule.due_ns() - start_ns > limit_ns) break;

@@ -259,6 +259,11 @@ void ShmWriter::heartbeat(std::int64_t now_ns) noexcept {
   store_release(header_->heartbeat_ns, now_ns);
 }
 
+void ShmWriter::set_publish_rate(std::uint32_t rate_hz) noexcept {
+  if (closed_) return;
+  store_release(header_->publish_rate_hz, rate_hz);
+}
+
 void ShmWriter::close() noexcept {
   if (closed_) return;
   closed_ = true;

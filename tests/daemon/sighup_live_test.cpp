@@ -75,6 +75,7 @@ TEST(SighupLive, NewRateAndDeviceFilterApplyWithoutRestartingTheRing) {
   ASSERT_TRUE(wait_for(r, left_connected, 20.0)) << read_file(dir + "/log");
   const std::uint64_t generation = proprio_shm_generation(r);
   EXPECT_NEAR(measured_rate(r), 200.0, 20.0);
+  EXPECT_EQ(__atomic_load_n(&proprio_shm_header_of(r)->publish_rate_hz, __ATOMIC_ACQUIRE), 200u);
 
   // The fake PS Move's serial for seed 7 (fake_rig.cpp): excluded, and a slower solver.
   write_file(cfg, base + "[solver]\nrate_hz = 100\n\n[devices]\nignore = [\"serial:fa:ce:00:00:00:7\"]\n");
@@ -84,6 +85,8 @@ TEST(SighupLive, NewRateAndDeviceFilterApplyWithoutRestartingTheRing) {
   }, 3.0)) << read_file(dir + "/log");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_NEAR(measured_rate(r), 100.0, 10.0);
+  EXPECT_EQ(__atomic_load_n(&proprio_shm_header_of(r)->publish_rate_hz, __ATOMIC_ACQUIRE), 100u)
+      << "the header advertises the new nominal rate";
 
   // Let it in again: it is opened and streams.
   write_file(cfg, base + "[solver]\nrate_hz = 100\n");

@@ -154,7 +154,7 @@ typedef struct proprio_shm_header {
   uint32_t device_count;
   uint32_t clock_id;              /* PROPRIO_SHM_CLOCK_MONOTONIC */
   uint32_t axis_convention;       /* PROPRIO_SHM_AXES_RH_Y_UP_NEG_Z_FWD_M */
-  uint32_t publish_rate_hz;       /* nominal frame rate */
+  uint32_t publish_rate_hz;       /* nominal frame rate; a reload may change it (atomic) */
   /* Writer identity: atomically updated at each writer (re)start. */
   PROPRIO_SHM_U64 generation;     /* changes at every writer start (random, never 0) */
   uint32_t writer_pid;

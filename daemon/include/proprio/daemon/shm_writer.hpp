@@ -40,6 +40,8 @@ class ShmWriter {
   std::uint64_t publish(proprio_shm_frame& frame) noexcept;
   // Liveness for readers; call at >= 10 Hz even when nothing moves.
   void heartbeat(std::int64_t now_ns) noexcept;
+  // The nominal rate advertised in the header, when a reload changes it.
+  void set_publish_rate(std::uint32_t rate_hz) noexcept;
   // CLOSED, then remove the segment and drop the lock. Idempotent; the destructor calls it.
   void close() noexcept;
 
