@@ -199,8 +199,10 @@ std::variant<json, DeferredReply> ControlHandlers::calibrate(ControlRequest& req
         const bool ready = (s & PROPRIO_SHM_DEV_AT_REST) != 0 && (s & PROPRIO_SHM_DEV_BIAS_CONVERGED) != 0;
         all = all && ready;
         static const char* const kRole[] = {"head", "left hand", "right hand"};
+        const auto& b = st.gyro_bias_radps[i];
         devices.push_back({{"role", kRole[i]}, {"at_rest", (s & PROPRIO_SHM_DEV_AT_REST) != 0},
-                           {"bias_converged", (s & PROPRIO_SHM_DEV_BIAS_CONVERGED) != 0}});
+                           {"bias_converged", (s & PROPRIO_SHM_DEV_BIAS_CONVERGED) != 0},
+                           {"gyro_bias_dps", {b[0] * kRadToDeg, b[1] * kRadToDeg, b[2] * kRadToDeg}}});
       }
       if (counted > 0 && all) {
         return json{{"kind", "gyro"}, {"devices", devices},

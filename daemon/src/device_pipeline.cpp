@@ -88,6 +88,7 @@ void DevicePipeline::push_sample(const drivers::ImuSample& s, std::int64_t host_
   state_.T_world_device.orientation = glm::normalize(q_world_imu * q_imu_device_);
   state_.angular_velocity_radps = q_world_imu * filter_.angular_rate_radps();
   state_.sample_time_ns = host_ns;
+  state_.gyro_bias_radps = filter_.bias_radps();
   ++state_.samples;
   const fusion::ImuFilterFlags& f = filter_.flags();
   std::uint32_t status = state_.status & ~(PROPRIO_SHM_DEV_AT_REST | PROPRIO_SHM_DEV_MAG_DISTURBED |

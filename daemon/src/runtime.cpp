@@ -258,7 +258,12 @@ struct Runtime::Impl {
     st.height_m = body.calibration.height_m;
     st.arm_span_m = body.calibration.arm_span_m;
     st.posture = static_cast<std::uint32_t>(body.posture);
-    for (std::size_t i = 0; i < st.device_status.size(); ++i) st.device_status[i] = frame.devices[i].status;
+    for (std::size_t i = 0; i < st.device_status.size(); ++i) {
+      st.device_status[i] = frame.devices[i].status;
+      if (const DeviceState* d = state(i)) {
+        st.gyro_bias_radps[i] = {d->gyro_bias_radps.x, d->gyro_bias_radps.y, d->gyro_bias_radps.z};
+      }
+    }
     st.frame_flags = frame.frame_flags;
     st.latency_frames = latency.count();
     if ((st.frames & 63u) == 0 || st.frames < 64) {  // a percentile walk every 64 frames is plenty

@@ -123,6 +123,14 @@ TEST(ControlCommands, CalibrateGyroWaitsForRestOrSaysWhy) {
   for (const auto& dev : reply["devices"]) {
     EXPECT_EQ(dev["at_rest"], true) << out;
     EXPECT_EQ(dev["bias_converged"], true) << out;
+    ASSERT_EQ(dev["gyro_bias_dps"].size(), 3u) << out;
+    if (dev["role"] == "left hand") {
+      // The fake PS Move's chip has a gyro bias of (0.02, -0.015, 0.01) rad/s
+      // (device_streams.cpp): 1.54 deg/s whatever the axis order the parser reports.
+      double norm2 = 0;
+      for (const auto& v : dev["gyro_bias_dps"]) norm2 += v.get<double>() * v.get<double>();
+      EXPECT_NEAR(std::sqrt(norm2), 1.54, 0.3) << out;
+    }
   }
   const json none = call_ok(still, {{"cmd", "calibrate"}, {"kind", "gyro"}, {"device", "serial:NOPE"}});
   EXPECT_EQ(none["error"], "no device matches 'serial:NOPE' (see proprio devices)");

@@ -21,6 +21,7 @@ struct DeviceState {
   std::uint64_t reports_rejected = 0;
   std::int64_t source_frame = -1;      // replay: the clip frame behind the newest tracking pose
   std::int64_t report_read_ns = 0;     // CLOCK_MONOTONIC when the newest report was read (latency)
+  glm::vec3 gyro_bias_radps{0.0f};     // the filter's current gyro bias estimate (IMU frame)
 };
 
 }  // namespace proprio::daemon

@@ -90,6 +90,7 @@ class Runtime {
     float arm_span_m = 0.0f;
     std::uint32_t posture = 0;
     std::array<std::uint32_t, 3> device_status{};  // PROPRIO_SHM_DEV_* of head, left, right
+    std::array<std::array<float, 3>, 3> gyro_bias_radps{};  // each device's current estimate
     std::uint32_t frame_flags = 0;                 // PROPRIO_SHM_FRAME_* of the last frame
     // Report read -> frame visible in the ring, over every frame published so far.
     std::int64_t latency_p50_ns = 0;
