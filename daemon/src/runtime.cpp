@@ -168,6 +168,7 @@ struct Runtime::Impl {
   std::atomic<std::uint64_t> frames_on_doorbell{0};  // published as fresh data arrived
   std::atomic<std::uint64_t> frames_on_due{0};       // published at the due time (nothing new)
   std::atomic<std::int64_t> pending_period_ns{0};    // SIGHUP: a new rate for the solver loop
+  std::int64_t last_latency_read_ns = 0;             // newest report behind the last latency sample
   std::atomic<double> rate_hz{0.0};                  // the rate the loop runs at
   std::int64_t last_p99_ns = 0;
 
@@ -250,7 +251,12 @@ struct Runtime::Impl {
     fi.source_frame = source_frame;
     build_frame(fi, frame);
     writer->publish(frame);
-    if (newest_read_ns > 0) latency.record(monotonic_now_ns() - newest_read_ns);
+    // Only frames that carry a report newer than the last recorded one: a silent (lost) device
+    // keeps its last read time in its mailbox and would otherwise count its age as latency.
+    if (newest_read_ns > last_latency_read_ns) {
+      latency.record(monotonic_now_ns() - newest_read_ns);
+      last_latency_read_ns = newest_read_ns;
+    }
     writer->heartbeat(publish_ns);
     Runtime::Status st;
     st.frames = writer->frames_published();

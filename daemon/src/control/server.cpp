@@ -176,8 +176,10 @@ void ControlServer::stop() {
     thread_.join();
   }
   if (listen_fd_ >= 0) {
-    ::close(listen_fd_);
+    // Unlink while still listening: a daemon starting now finds our socket live and keeps off
+    // it; closing first would let it bind the path, and our unlink would remove its socket.
     ::unlink(options_.socket_path.c_str());
+    ::close(listen_fd_);
     listen_fd_ = -1;
   }
   if (wake_fd_ >= 0) ::close(wake_fd_);

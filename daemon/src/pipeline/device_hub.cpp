@@ -187,7 +187,9 @@ void DeviceHub::apply_filter(DeviceFilter filter, std::int64_t now_ns) {
     if (slot->state == SlotState::absent || options_.filter.accepts(slot->identity)) continue;
     const std::string path = slot->identity.path;
     log("closing " + slot->identity.product + " (" + path + "): now excluded by [devices]");
-    filtered_posts_.push_back({true, slot->identity, slot->key});  // reopened if a later filter accepts it
+    // Reopened if a later filter accepts it: a posted (fake) device from here; a real node from
+    // the enumeration below, which also finds its control interface and its current path.
+    if (!options_.real_devices) filtered_posts_.push_back({true, slot->identity, slot->key});
     revoke_slots([&](const drivers::DeviceSlot& s) { return s.identity.path == path; });
     for (auto& r : readers_) {
       if (r->offer_slot == slot->index) {
@@ -314,8 +316,10 @@ void DeviceHub::reader_loop(Reader& r) {
     r.state.store(r.pipeline->state());
     doorbell_.ring(monotonic_now_ns());
     r.ended_offer = offer;
-    r.held.store(0, std::memory_order_seq_cst);
+    // `ended` before `held`: revoke() clears `ended` once `held` drops, so the other order
+    // could leave a stale `ended` that revokes the next, healthy session.
     r.ended.store(true, std::memory_order_release);
+    r.held.store(0, std::memory_order_seq_cst);
     wake();
   }
   r.held.store(0, std::memory_order_seq_cst);
@@ -327,11 +331,8 @@ void DeviceHub::revoke(Reader& r) {
   const std::uint64_t offer = r.offered.load(std::memory_order_seq_cst);
   if (offer == 0) return;
   r.offered.store(0, std::memory_order_seq_cst);
-  // The reader lets go after at most one read (read_timeout_ms).
-  while (r.held.load(std::memory_order_seq_cst) == offer && !stop_.load()) {
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  while (r.held.load(std::memory_order_seq_cst) == offer) {  // stopping: the reader exits its loop
+  // The reader lets go after at most one read (read_timeout_ms), also when stopping.
+  while (r.held.load(std::memory_order_seq_cst) == offer) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   r.offer_session = nullptr;

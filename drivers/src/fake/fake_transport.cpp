@@ -32,7 +32,10 @@ void FakeHidTransport::set_feature_replies(std::uint8_t id, std::vector<std::vec
 }
 
 void FakeHidTransport::unplug() noexcept {
-  plugged_ = false;
+  {
+    std::lock_guard lock(mutex_);  // under the lock: a reader between its check and its wait still wakes
+    plugged_ = false;
+  }
   wake_.notify_all();
 }
 
