@@ -92,6 +92,14 @@ TEST(SighupLive, NewRateAndDeviceFilterApplyWithoutRestartingTheRing) {
   write_file(cfg, base + "[solver]\nrate_hz = 100\n");
   ::kill(pid, SIGHUP);
   EXPECT_TRUE(wait_for(r, left_connected, 3.0)) << read_file(dir + "/log");
+  // Connected is set when a reader takes the session; streaming means fused samples arrive.
+  proprio_shm_frame reopened{};
+  ASSERT_EQ(proprio_shm_read_latest(r, &reopened), PROPRIO_SHM_OK);
+  const std::int64_t t0 = reopened.devices[PROPRIO_SHM_DEVICE_LEFT].sample_time_ns;
+  EXPECT_TRUE(wait_for(r, [t0](const proprio_shm_frame& f) {
+    const auto& d = f.devices[PROPRIO_SHM_DEVICE_LEFT];
+    return (d.status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED) && d.sample_time_ns > t0 + 100'000'000;
+  }, 3.0)) << "the re-accepted device must stream again\n" << read_file(dir + "/log");
   EXPECT_EQ(proprio_shm_generation(r), generation) << "a reload must not restart the writer";
   EXPECT_EQ(proprio_shm_check_writer(r, 0, 0), PROPRIO_SHM_OK);
 

@@ -68,7 +68,11 @@ TEST(ControlCommands, DevicesWithoutADaemonSaysSoAndStillDiagnosesLocally) {
 TEST(ControlCommands, CalibrateTposeAnswersWithTheNextHeldTpose) {
   Daemon d;
   ASSERT_TRUE(d.start({"--fake=tpose"})) << d.log();
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the first hold has fired by now
+  // Wait for the first hold to fire (however slowly this machine started the daemon).
+  for (int i = 0; i < 400 && d.log().find("body calibrated: height") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_NE(d.log().find("body calibrated: height"), std::string::npos) << d.log();
   const json timeout = call_ok(d, {{"cmd", "calibrate"}, {"kind", "tpose"}, {"timeout_s", 1}});
   EXPECT_EQ(timeout["ok"], false);
   EXPECT_EQ(timeout["error"], "no T-pose held within 1 s: stand straight, arms out, still for 1 s");
@@ -148,10 +152,27 @@ TEST(ControlCommands, CalibrateGyroWaitsForRestOrSaysWhy) {
 TEST(ControlCommands, RecenterPutsTheHeadAtTheOriginFacingForward) {
   Daemon d;
   ASSERT_TRUE(d.start({"--fake=turn"})) << d.log();
-  // 2 s T-pose, then the person turns: at 4 s the turn peaks (about 90 degrees) and is slow.
-  std::this_thread::sleep_for(std::chrono::milliseconds(3700));
+  // 2 s T-pose, then the person turns (about 90 degrees at the peak): wait until the headset
+  // faces well away from -Z, whenever this machine gets there.
   proprio_shm_reader* reader = nullptr;
   ASSERT_EQ(proprio_shm_open(d.shm().c_str(), &reader, nullptr, 0), PROPRIO_SHM_OK);
+  const auto head_yaw_deg = [&] {  // 0 until the T-pose (2 s = 1000 frames at 500 Hz) is over
+    proprio_shm_frame f{};
+    if (proprio_shm_read_latest(reader, &f) != PROPRIO_SHM_OK || f.frame_number < 1100) return 0.0f;
+    const float* q = f.devices[0].pose.orientation_xyzw;
+    const glm::vec3 fwd = glm::quat(q[3], q[0], q[1], q[2]) * glm::vec3(0.0f, 0.0f, -1.0f);
+    return glm::degrees(std::atan2(-fwd.x, -fwd.z));
+  };
+  // At the peak of the turn the head is far round and nearly still (the check after the
+  // recenter allows 3 degrees of further turning).
+  bool at_peak = false;
+  for (int i = 0; i < 200 && !at_peak; ++i) {
+    const float before = head_yaw_deg();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const float now = head_yaw_deg();
+    at_peak = std::fabs(now) >= 60.0f && std::fabs(now - before) < 1.0f;
+  }
+  ASSERT_TRUE(at_peak) << "the fake person never turned and paused\n" << d.log();
   std::string out;
   ASSERT_EQ(d.proprio("recenter --json", out), 0) << out;
   const json reply = json::parse(out.substr(out.find('{')));

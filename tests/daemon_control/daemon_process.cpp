@@ -81,8 +81,9 @@ bool Daemon::start(const std::vector<std::string>& args, double wait_s) {
   while (std::chrono::steady_clock::now() < deadline) {
     if (call({{"cmd", "status"}}, 500)) return true;
     int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {  // ended before it answered: keep its code
       pid_ = -1;
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -91,13 +92,14 @@ bool Daemon::start(const std::vector<std::string>& args, double wait_s) {
 }
 
 int Daemon::wait_exit(double wait_s) {
-  if (pid_ <= 0) return -1;
+  if (pid_ <= 0) return exit_code_;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (std::chrono::steady_clock::now() < deadline) {
     int status = 0;
     if (::waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      return exit_code_;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -42,6 +42,7 @@ class Daemon {
  private:
   std::string dir_, socket_, shm_;
   pid_t pid_ = -1;
+  int exit_code_ = -1;  // of the last run that ended (-1: none, or killed)
   int runs_ = 0;
 };
 

@@ -183,9 +183,10 @@ TEST_F(RecordReplay, WithoutARecorderTheReplayStartsAfterTheWaitOrAtOnce) {
   EXPECT_EQ(waited.wait_exit(120.0), 0) << waited.log();
   EXPECT_NE(waited.log().find("propriod: no recorder attached; replaying anyway"), std::string::npos) << waited.log();
   Daemon at_once;
-  ASSERT_TRUE(at_once.start({"--fake-replay", clip_path(), "--deterministic", "--no-wait"}, 60.0) ||
-              at_once.wait_exit(0.1) == 0) << at_once.log();
-  at_once.wait_exit(120.0);
+  // A short clip with no wait may be finished before start() sees the control socket answer.
+  (void)at_once.start({"--fake-replay", clip_path(), "--deterministic", "--no-wait"}, 60.0);
+  EXPECT_EQ(at_once.wait_exit(120.0), 0) << at_once.log();
+  EXPECT_NE(at_once.log().find("propriod: stopped after"), std::string::npos) << at_once.log();
   EXPECT_EQ(at_once.log().find("waiting up to"), std::string::npos) << at_once.log();
 }
 
