@@ -49,16 +49,8 @@ TEST(HardwareMode, StartsWithoutDevicesPublishesHeartbeatsAndWaitsForAHeadset) {
   ::unlink(notify.c_str());
   ASSERT_EQ(::bind(nfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
 
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    ::setenv("NOTIFY_SOCKET", notify.c_str(), 1);
-    const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
-    ::execl(bin.c_str(), bin.c_str(), "--config", config.c_str(), "--control-socket", socket.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = proprio::test::spawn_propriod({"--config", config, "--control-socket", socket}, log,
+                                                  {{"NOTIFY_SOCKET", notify}});
 
   // READY=1 arrives (after the enumeration).
   std::string notified;

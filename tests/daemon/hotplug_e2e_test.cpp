@@ -35,19 +35,9 @@ class Daemon {
     shm = "proprio-hotplug-" + tag + "-" + std::to_string(::getpid());
     socket = "/tmp/" + shm + ".sock";
     log = "/tmp/" + shm + ".log";
-    pid = ::fork();
-    if (pid == 0) {
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(fd, 2);
-      const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
-      std::vector<std::string> args{bin, "--fake=idle", "--shm", shm, "--control-socket", socket};
-      args.insert(args.end(), extra.begin(), extra.end());
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(bin.c_str(), argv.data());
-      ::_exit(127);
-    }
+    std::vector<std::string> args{"--fake=idle", "--shm", shm, "--control-socket", socket};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid = proprio::test::spawn_propriod(std::move(args), log);
   }
   ~Daemon() {
     if (reader) proprio_shm_close(reader);

@@ -57,15 +57,7 @@ TEST(SighupLive, NewRateAndDeviceFilterApplyWithoutRestartingTheRing) {
   const std::string base = "[fake]\nenabled = true\nscenario = \"idle\"\nseed = 7\n\n[shm]\nname = \"" + shm +
                            "\"\n\n[paths]\nstate_dir = \"" + dir + "/state\"\n\n";
   write_file(cfg, base + "[solver]\nrate_hz = 200\n");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open((dir + "/log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
-    ::execl(bin.c_str(), bin.c_str(), "--config", cfg.c_str(), "--control-socket", (dir + "/ctl").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = proprio::test::spawn_propriod({"--config", cfg, "--control-socket", dir + "/ctl"}, dir + "/log");
   proprio_shm_reader* r = nullptr;
   const std::int64_t deadline = now_ns() + 20'000'000'000;
   while (now_ns() < deadline && proprio_shm_open(shm.c_str(), &r, nullptr, 0) != PROPRIO_SHM_OK) {

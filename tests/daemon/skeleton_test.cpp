@@ -180,15 +180,7 @@ TEST(Skeleton, SighupReloadsTheConfigAndKeepsTheRing) {
   const std::string good = "[fake]\nenabled = true\nscenario = \"idle\"\n\n[shm]\nname = \"" + shm +
                            "\"\n\n[paths]\nstate_dir = \"" + dir + "/state\"\n";
   write_file(cfg, good);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open((dir + "/log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    const std::string bin = std::string(PROPRIO_BIN_DIR) + "/propriod";
-    ::execl(bin.c_str(), bin.c_str(), "--config", cfg.c_str(), "--control-socket", (dir + "/ctl").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = proprio::test::spawn_propriod({"--config", cfg, "--control-socket", dir + "/ctl"}, dir + "/log");
   proprio_shm_reader* r = wait_open(shm, 20.0);
   ASSERT_NE(r, nullptr) << read_file(dir + "/log");
   proprio_shm_frame f0{}, f1{};
