@@ -206,5 +206,81 @@ TEST(Feet, WalkingBobDoesNotBendTheBody) {
   EXPECT_GT(lag_off_m, lag_m + 0.03f) << "without the rule the bob bends the body (the test's contrast)";
 }
 
+// A swing slower than the step period (0.675 s against 0.55 s) would still be in the air at
+// the next head minimum, the double support: there it lands within bob_land_s, on its spot,
+// so the trailing foot goes on time. Without the rule every swing runs its full length.
+// The stepper alone: a body travelling at 1.2 m/s with a 4 cm head bob, no reach limit.
+float LongestBobSwing(const StepperParams& params, float* max_slide_m) {
+  FootStepper stepper(params);
+  StepperInput in;
+  StepperOutput out;
+  constexpr float kPeriod = 0.55f, kSpeed = 1.2f;
+  FootTrack track[2];
+  std::array<int, 2> lifted_at{-1, -1};
+  int longest = 0;
+  for (int f = 0; f < 540; ++f) {
+    const float tw = static_cast<float>(f) / 90.0f - 1.0f;
+    in.t_ns = 1'000'000'000 + f * kFrameNs;
+    in.balance_m = {0.0f, 0.0f, tw > 0.0f ? -kSpeed * tw : 0.0f};
+    in.velocity_mps = {0.0f, 0.0f, tw > 0.0f ? -kSpeed : 0.0f};
+    in.head_height_m = 1.6f - (tw > 0.0f ? 0.02f + 0.02f * std::cos(6.2831853f * tw / kPeriod) : 0.0f);
+    EXPECT_TRUE(stepper.Run(in, out));
+    for (std::size_t s = 0; s < 2; ++s) {
+      track[s].Update(out.planted[s], out.ankle_m[s]);
+      if (!out.planted[s] && lifted_at[s] < 0) lifted_at[s] = f;
+      if (out.planted[s] && lifted_at[s] >= 0) {
+        if (tw > 2.0f) longest = std::max(longest, f - lifted_at[s]);
+        lifted_at[s] = -1;
+      }
+    }
+  }
+  *max_slide_m = std::max(track[0].max_slide_m, track[1].max_slide_m);
+  return static_cast<float>(longest) / 90.0f;
+}
+
+TEST(Feet, LateSwingLandsAtTheHeadMinimum) {
+  StepperParams slow;
+  slow.swing_share_of_period = 1.4f;  // clamped to 1.5 x swing_time_s = 0.675 s
+  StepperParams off = slow;
+  off.bob_land_phase = 2.0f;  // a swing never counts as late
+  float slide_m = 1.0f, slide_off_m = 1.0f;
+  const float longest_s = LongestBobSwing(slow, &slide_m);
+  const float longest_off_s = LongestBobSwing(off, &slide_off_m);
+  EXPECT_LT(longest_s, 0.55f + 0.09f) << "a late swing is set down soon after the next minimum";
+  EXPECT_GT(longest_off_s, 0.66f) << "without the rule the swing runs its full 0.675 s (the contrast)";
+  EXPECT_LT(slide_m, 1e-5f) << "landing early still lands on the spot: no slide";
+}
+
+// Standing, the upper body sways over hips that stay nearer where the user stands (mocap:
+// the pelvis keeps over the feet); without the hold the hips follow the neck one to one.
+float HipSwayShare(const BodySolverConfig& cfg) {
+  BodySolver solver(cfg);
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  float neck_lo = 1.0f, neck_hi = -1.0f, hip_lo = 1.0f, hip_hi = -1.0f;
+  for (int f = 0; f < 1800; ++f) {  // 20 s of a slow 5 cm side-to-side sway
+    const float t = static_cast<float>(f) / 90.0f;
+    const glm::vec3 head{0.05f * std::sin(0.8f * t), b.head_joint_height_m, 0.0f};
+    EXPECT_TRUE(solver.Run(Frame(f, head, b), out));
+    if (t < 8.0f) continue;
+    const float neck_x = out.joints_world[index(Bone::neck)].position_m.x;
+    const float hip_x = out.joints_world[index(Bone::hips)].position_m.x;
+    neck_lo = std::min(neck_lo, neck_x);
+    neck_hi = std::max(neck_hi, neck_x);
+    hip_lo = std::min(hip_lo, hip_x);
+    hip_hi = std::max(hip_hi, hip_x);
+  }
+  return (hip_hi - hip_lo) / std::max(neck_hi - neck_lo, 1e-4f);
+}
+
+TEST(Feet, StandingSwayMovesTheHipsLessThanTheNeck) {
+  BodySolverConfig off = MarkerConfig();
+  off.stance_hold_share = 0.0f;
+  const float share = HipSwayShare(MarkerConfig());
+  EXPECT_LT(share, 0.75f) << "the hips stay nearer where the user stands";
+  EXPECT_GT(share, 0.3f) << "but they do follow the sway";
+  EXPECT_GT(HipSwayShare(off), 0.9f) << "without the hold they follow the neck (the test's contrast)";
+}
+
 }  // namespace
 }  // namespace proprio::ik

@@ -49,6 +49,7 @@ void FootStepper::Initialise(const StepperInput& in) noexcept {
   head_samples_ = 0;
   last_min_t_ns_ = 0;
   step_period_s_ = 0.0f;
+  pending_lift_ = false;
   initialised_ = true;
 }
 
@@ -165,10 +166,26 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     }
   }
 
-  // Bob-timed walking: at each head minimum the trailing planted foot (furthest behind
-  // along the travel) swings, for a share of the measured step period.
+  // Bob-timed walking: each head minimum is double support. A swing still under way (past
+  // bob_land_phase) is the leading foot arriving late: it finishes within bob_land_s (it
+  // still lands on its spot, so it never slides). The trailing planted foot (furthest
+  // behind along the travel) then swings, for a share of the measured step period, as soon
+  // as both feet are down, within bob_lift_window_s of the minimum.
+  if (bob_timed && bob_minimum) {
+    pending_lift_ = true;
+    pending_lift_t_ns_ = in.t_ns;
+    for (auto& foot : feet_) {
+      if (foot.planted || foot.phase < p_.bob_land_phase) continue;
+      const float left = 1.0f - foot.phase;
+      if (left * foot.swing_s > p_.bob_land_s) foot.swing_s = p_.bob_land_s / std::max(left, 1e-3f);
+    }
+  }
+  const bool lift_due = bob_timed && pending_lift_ &&
+                        static_cast<float>(in.t_ns - pending_lift_t_ns_) * 1e-9f <= p_.bob_lift_window_s;
+  if (!lift_due) pending_lift_ = false;
   // Only from double support: never both feet in the air.
-  if (bob_timed && bob_minimum && feet_[0].planted && feet_[1].planted) {
+  if (lift_due && feet_[0].planted && feet_[1].planted) {
+    pending_lift_ = false;
     const glm::vec3 dir = velocity_mps_ / std::max(speed, 1e-4f);
     const float behind0 = -glm::dot(Flat(feet_[0].ankle_m - in.balance_m), dir);
     const float behind1 = -glm::dot(Flat(feet_[1].ankle_m - in.balance_m), dir);

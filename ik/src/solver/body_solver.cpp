@@ -172,6 +172,28 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
     upright = std::max(upright, walk * near_standing);
   }
 
+  // Standing sway: the hips stay nearer where the user has been standing (the neck's slow
+  // average over the floor) while the upper body sways about them. Mocap: pelvis - neck =
+  // -0.6 to -1.2 x (neck - feet) on every standing clip. Off while walking, where the
+  // average follows the neck quickly so a stop starts from where the user is.
+  glm::vec3 hips_xz = Flat(neck);
+  {
+    const float dt_s = has_last_ && in.t_ns > last_t_ns_
+                           ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
+                           : 0.0f;
+    const float speed_mps = has_last_ ? glm::length(neck_velocity_mps_) : 0.0f;
+    const float moving = std::clamp((speed_mps - cfg_.stance_hold_lo_mps * scale) /
+                                        std::max((cfg_.stance_hold_hi_mps - cfg_.stance_hold_lo_mps) * scale, 1e-3f),
+                                    0.0f, 1.0f);
+    const float tau_s = cfg_.stance_memory_s + (cfg_.travel_smoothing_s - cfg_.stance_memory_s) * moving;
+    if (!has_last_) neck_slow_m_ = Flat(neck);
+    neck_slow_m_ += (dt_s / (tau_s + dt_s)) * (Flat(neck) - neck_slow_m_);
+    glm::vec3 to_slow = neck_slow_m_ - Flat(neck);
+    const float max_m = cfg_.stance_hold_max_m * scale;
+    const float len_m = glm::length(to_slow);
+    if (len_m > max_m) to_slow *= max_m / len_m;
+    hips_xz = Flat(neck) + to_slow * (cfg_.stance_hold_share * (1.0f - moving));
+  }
   // 5. Pelvis from the neck and the posture; walking (upright, feet lagging) is not a lean.
   PelvisInput pin;
   pin.neck_m = neck;
@@ -193,7 +215,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   }
   pin.posture = posture_bias_ >= 0.0f ? Posture::crouch : Posture::lean;
   pin.posture_confidence = std::fabs(posture_bias_);
-  const PelvisOutput po = PlacePelvis(cfg_.pelvis, pin);
+  PelvisOutput po = PlacePelvis(cfg_.pelvis, pin);
+  // Applied after the placement (not as its support point), so the bend direction there does
+  // not flip as the sway crosses the average (that made the hips jitter).
+  po.pelvis_m += (hips_xz - Flat(neck)) * upright;
 
   // 6. Spine: FABRIK hips -> neck with bend limits; the head is exact by construction.
   const std::array<float, 4> spine_len{b.spine_height_m - b.pelvis_height_m,

@@ -45,6 +45,15 @@ struct BodySolverConfig {
   float walk_upright_hi_mps = 0.8f;
   float walk_upright_max_drop = 0.2f;  // share of the trunk length (0 = off); gait bob is ~0.1
   float posture_bias_smoothing_s = 0.3f;  // easing of the posture state's effect on the pelvis
+  // A standing body's hips stay nearer where it has been standing while the upper body sways:
+  // they move this share of the way from under the neck to the neck's slow average (over
+  // stance_memory_s), at most stance_hold_max_m (x stature / 1.75 m) away. Fades out from lo
+  // to hi travel speed (walking).
+  float stance_hold_share = 0.5f;
+  float stance_memory_s = 4.0f;
+  float stance_hold_max_m = 0.15f;
+  float stance_hold_lo_mps = 0.2f;
+  float stance_hold_hi_mps = 0.4f;
   TeleportParams teleport{};
 };
 
@@ -92,6 +101,7 @@ class BodySolver {
   glm::vec3 last_pelvis_m_{0.0f};
   glm::vec3 last_neck_m_{0.0f};
   glm::vec3 neck_velocity_mps_{0.0f};
+  glm::vec3 neck_slow_m_{0.0f};  // the neck's slow average over the floor (where the user stands)
   float posture_bias_ = 0.0f;  // eased crouch (+) / lean (-) confidence fed to the pelvis
   std::int64_t last_t_ns_ = 0;
   PostureOutput posture_{};

@@ -38,6 +38,11 @@ struct StepperParams {
   float sway_min_mps = 0.04f;  // lateral sway speed that tells which foot lifts (else the trailing one)
   float sway_average_s = 0.5f;  // the sway is the velocity minus its average over this long
   float min_step_period_s = 0.3f;     // minima closer than this are noise, not steps
+  // At a head minimum (double support) a swing past this phase is late: it lands within
+  // bob_land_s. The trailing foot lifts once both feet are down, within the window.
+  float bob_land_phase = 0.3f;
+  float bob_land_s = 0.06f;
+  float bob_lift_window_s = 0.15f;
   float max_step_period_s = 1.0f;
 };
 
@@ -109,6 +114,8 @@ class FootStepper {
   std::int64_t last_min_t_ns_ = 0;
   float step_period_s_ = 0.0f;  // 0 = not measured yet
   bool bob_timed_ = false;      // this frame's walk is timed by the head bob
+  bool pending_lift_ = false;           // a head minimum's lift waits for double support
+  std::int64_t pending_lift_t_ns_ = 0;  // ... since this minimum
 };
 
 }  // namespace proprio::ik
