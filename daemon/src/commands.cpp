@@ -3,6 +3,7 @@
 #include <chrono>
 #include <thread>
 
+#include "proprio/core/clock.hpp"
 #include "proprio/daemon/frame_builder.hpp"
 #include "proprio/ik/skeleton.hpp"
 
@@ -15,9 +16,16 @@ std::optional<std::uint32_t> CommandChannel::submit(Command command) noexcept {
   return command.id;
 }
 
-std::optional<CommandReply> CommandChannel::take(std::uint32_t id) {
+void CommandChannel::collect() {
   CommandReply r;
-  while (out_.pop(r)) arrived_[r.id] = r;
+  while (out_.pop(r)) {
+    if (abandoned_.erase(r.id) != 0) continue;  // its caller gave up: nobody will take it
+    arrived_[r.id] = r;
+  }
+}
+
+std::optional<CommandReply> CommandChannel::take(std::uint32_t id) {
+  collect();
   const auto it = arrived_.find(id);
   if (it == arrived_.end()) return std::nullopt;
   const CommandReply found = it->second;
@@ -25,17 +33,24 @@ std::optional<CommandReply> CommandChannel::take(std::uint32_t id) {
   return found;
 }
 
+std::size_t CommandChannel::parked() noexcept {
+  collect();
+  return arrived_.size();
+}
+
 std::optional<CommandReply> CommandChannel::call(const Command& command, int timeout_ms) {
   const auto id = submit(command);
   if (!id) return std::nullopt;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  const std::int64_t deadline_ns = monotonic_now_ns() + static_cast<std::int64_t>(timeout_ms) * kNsPerMs;
   for (;;) {
+    // The doorbell's count before looking: a reply pushed after the look changes it, so the
+    // wait returns at once instead of missing it.
+    const std::uint32_t seen = replied_.seq();
     if (auto r = take(*id)) return r;
-    if (std::chrono::steady_clock::now() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (!replied_.wait(seen, deadline_ns)) break;  // the deadline, and no reply since the look
   }
-  // A late reply is parked in arrived_; drop it when it comes, not in an ever-growing map.
-  if (arrived_.size() > 64) arrived_.clear();
+  if (auto r = take(*id)) return r;
+  abandoned_.insert(*id);
   return std::nullopt;
 }
 
@@ -89,6 +104,7 @@ void SolverCommands::drain(ik::BodySolver& solver, std::array<DeviceState, 3>* s
         attached_.store(false);
         break;
     }
+    if (!c.wants_reply) continue;
     describe(solver, r);
     channel_.reply(r);
   }

@@ -114,6 +114,7 @@ void ControlHandlers::apply_startup_profile(std::FILE* log) {
   Command c;
   c.type = CommandType::set_profile;
   c.profile = *profile;
+  c.wants_reply = false;  // nobody waits for it: a reply would be parked in the channel for ever
   if (!commands_.channel().submit(c)) return;
   active_ = name;
   std::fprintf(log, "propriod: applying profile '%s' from %s (height %.2f m, wrist span %.2f m)\n", name.c_str(),

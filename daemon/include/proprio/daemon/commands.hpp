@@ -1,19 +1,23 @@
 // Commands from the control socket into the solver thread. Handlers run on the control
 // server's thread, the solver on its own: a bounded lock-free queue each way (SPSC, fixed
 // capacity, no allocation or locks on the solver side), drained once per solver tick.
-// Handlers wait for their reply with a timeout (CommandChannel::wait) or poll it (take).
+// Handlers block for their reply with a deadline (CommandChannel::call: a futex on the reply
+// doorbell, which the solver rings without ever blocking) or poll it (take).
 #pragma once
 
 #include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 
 #include <boost/lockfree/spsc_queue.hpp>
 #include <glm/vec3.hpp>
 
 #include "proprio/daemon/device_state.hpp"
+#include "proprio/daemon/doorbell.hpp"
 #include "proprio/daemon/mailbox.hpp"
 #include "proprio/daemon/recenter.hpp"
 #include "proprio/daemon/recorder.hpp"
@@ -28,6 +32,9 @@ struct Command {
   std::uint32_t id = 0;
   ik::BodyProfile profile{};     // set_profile
   Recorder* recorder = nullptr;  // attach_recorder (owned by the control side, kept alive until detached)
+  // false: nobody waits for the outcome (the start-up profile), so the solver sends no reply
+  // that would sit in the queue or the control side's map for ever.
+  bool wants_reply = true;
 };
 
 struct CommandReply {
@@ -47,18 +54,30 @@ class CommandChannel {
   std::optional<std::uint32_t> submit(Command command) noexcept;
   // The reply to `id` if it has arrived (non-blocking).
   std::optional<CommandReply> take(std::uint32_t id);
-  // Submits and waits up to timeout_ms for the reply.
+  // Submits and blocks until the reply arrives or timeout_ms passes (no polling: the thread
+  // sleeps on the reply doorbell). A reply that comes after the timeout is dropped on arrival.
   std::optional<CommandReply> call(const Command& command, int timeout_ms);
+  // Replies that arrived and were not taken yet (a recording's attach/detach between its
+  // polls). A reply nobody will take would stay here: tests check there is none.
+  [[nodiscard]] std::size_t parked() noexcept;
 
-  // Solver side (one thread).
+  // Solver side (one thread). Never blocks, never allocates: a full reply queue drops the
+  // reply (its caller times out); the doorbell makes a system call only while a caller waits.
   bool pop(Command& command) noexcept { return in_.pop(command); }
-  void reply(const CommandReply& reply) noexcept { out_.push(reply); }  // full: the caller times out
+  void reply(const CommandReply& reply) noexcept {
+    out_.push(reply);
+    replied_.ring();
+  }
 
  private:
+  void collect();  // moves arrived replies into arrived_, dropping those of abandoned calls
+
   boost::lockfree::spsc_queue<Command, boost::lockfree::capacity<16>> in_;
   boost::lockfree::spsc_queue<CommandReply, boost::lockfree::capacity<16>> out_;
+  Doorbell replied_;  // rung after every reply
   std::uint32_t next_id_ = 1;
   std::map<std::uint32_t, CommandReply> arrived_;
+  std::set<std::uint32_t> abandoned_;  // calls that timed out: their late replies are dropped
 };
 
 // Calibrations the solver made (T-pose or set profile), for `calibrate tpose` to wait on.

@@ -29,6 +29,7 @@ class ControlHandlers {
   ControlHandlers& operator=(const ControlHandlers&) = delete;
 
   // Queues the active profile for the solver's first tick, if its file exists (one log line).
+  // Fire and forget: the solver sends no reply, so none is left for a later command to meet.
   void apply_startup_profile(std::FILE* log);
   // devices, calibrate, recenter, profile, record.
   void register_with(ControlServer& server);
