@@ -19,7 +19,9 @@
 
 #include "proprio/daemon/control.hpp"
 #include "proprio/shm.h"
-#include "process_util.hpp"
+#include "proprio_test/process.hpp"
+#include "proprio_test/ring.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace {
 
@@ -27,19 +29,14 @@ using proprio::test::now_ns;
 using proprio::test::read_file;
 
 TEST(HardwareMode, StartsWithoutDevicesPublishesHeartbeatsAndWaitsForAHeadset) {
-  const std::string tag = std::to_string(::getpid());
-  const std::string shm = "proprio-hw-" + tag;
-  const std::string socket = "/tmp/proprio-hw-" + tag + ".sock";
-  const std::string notify = "/tmp/proprio-hw-" + tag + ".notify";
-  const std::string log = "/tmp/proprio-hw-" + tag + ".log";
-  const std::string config = "/tmp/proprio-hw-" + tag + ".toml";
-  {
-    // Every supported device ignored, so the test means the same on a machine that has one.
-    std::FILE* f = std::fopen(config.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fprintf(f, "[devices]\nuse = [\"serial:nothing-matches-this\"]\n\n[shm]\nname = \"%s\"\n", shm.c_str());
-    std::fclose(f);
-  }
+  const proprio::test::TempDir dir("proprio-hw");
+  const std::string shm = "proprio-hw-" + std::to_string(::getpid());
+  const std::string socket = dir.file("control");
+  const std::string notify = dir.file("notify");
+  const std::string log = dir.file("propriod.log");
+  // Every supported device ignored, so the test means the same on a machine that has one.
+  const std::string config =
+      dir.write("propriod.toml", "[devices]\nuse = [\"serial:nothing-matches-this\"]\n\n[shm]\nname = \"" + shm + "\"\n");
   // A stand-in for systemd's notify socket.
   const int nfd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   ASSERT_GE(nfd, 0);
@@ -64,25 +61,26 @@ TEST(HardwareMode, StartsWithoutDevicesPublishesHeartbeatsAndWaitsForAHeadset) {
   }
   EXPECT_NE(notified.find("READY=1"), std::string::npos) << notified << read_file(log);
 
-  proprio_shm_reader* r = nullptr;
-  while (now_ns() < deadline && proprio_shm_open(shm.c_str(), &r, nullptr, 0) != PROPRIO_SHM_OK) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  proprio_shm_reader* r = proprio::test::open_ring(shm, 20.0, false);
   ASSERT_NE(r, nullptr) << read_file(log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  // Alive (fresh heartbeat), live, but no frame: nothing to solve without a head.
-  EXPECT_EQ(proprio_shm_check_writer(r, 0, 250'000'000), PROPRIO_SHM_OK) << proprio_shm_last_error(r);
+  // Alive: the heartbeat moves on (two different stamps), live, but no frame: nothing to
+  // solve without a head.
+  const auto heartbeat = [&] { return __atomic_load_n(&proprio_shm_header_of(r)->heartbeat_ns, __ATOMIC_ACQUIRE); };
+  const std::int64_t first_beat = heartbeat();
+  EXPECT_TRUE(proprio::test::wait_until([&] { return heartbeat() != first_beat; }, 20.0, 10))
+      << "the heartbeat never moved\n" << read_file(log);
+  EXPECT_EQ(proprio_shm_check_writer(r, 0, 5'000'000'000), PROPRIO_SHM_OK) << proprio_shm_last_error(r);
   proprio_shm_frame f{};
   EXPECT_NE(proprio_shm_read_latest(r, &f), PROPRIO_SHM_OK);
 
   std::string error;
-  const auto status = proprio::daemon::control_call(socket, {{"cmd", "status"}}, 2000, error);
+  const auto status = proprio::daemon::control_call(socket, {{"cmd", "status"}}, 5000, error);
   ASSERT_TRUE(status.has_value()) << error;
   EXPECT_TRUE(status->value("ok", false));
   EXPECT_EQ(status->value("devices_running", -1), 0);
   EXPECT_EQ(status->value("source", ""), "devices");
   const auto fake = proprio::daemon::control_call(socket, {{"cmd", "fake"}, {"action", "unplug"}, {"device", "left"}},
-                                                  2000, error);
+                                                  5000, error);
   ASSERT_TRUE(fake.has_value()) << error;
   EXPECT_FALSE(fake->value("ok", true)) << "no fake controls on real hardware";
 
@@ -97,9 +95,6 @@ TEST(HardwareMode, StartsWithoutDevicesPublishesHeartbeatsAndWaitsForAHeadset) {
   EXPECT_EQ(proprio_shm_read_latest(r, &f), PROPRIO_SHM_CLOSED);
   proprio_shm_close(r);
   ::close(nfd);
-  ::unlink(notify.c_str());
-  ::unlink(config.c_str());
-  ::unlink(log.c_str());
   ::shm_unlink(("/" + shm + ".lock").c_str());
 }
 

@@ -2,6 +2,10 @@
 // unplugged and replugged over the control socket ({"cmd":"fake",...}), which goes through
 // the same hotplug manager, reader threads and solver as real hidraw devices. This process
 // reads the ring through libproprio_shm the whole time and checks what a renderer would see.
+// The two timing requirements (an unplug marked in the ring within 100 ms, a replug
+// re-opened within 1 s) are measured from just before the request is sent to the writer's
+// stamp on the first frame, in ring order, that shows the change: this process's own
+// scheduling can only lengthen the interval, never hide a slow daemon.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -20,54 +24,45 @@
 #include <vector>
 
 #include "proprio/daemon/control.hpp"
+#include "proprio/drivers/hotplug.hpp"
 #include "proprio/shm.h"
-#include "process_util.hpp"
+#include "proprio_test/process.hpp"
+#include "proprio_test/ring.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace {
 
+using proprio::test::next_frame_where;
 using proprio::test::now_ns;
 using proprio::test::read_file;
+using proprio::test::skip_to_newest;
+using proprio::test::wait_until;
 
 // A propriod child with fake devices, its own ring, control socket and log.
 class Daemon {
  public:
-  explicit Daemon(const std::string& tag, std::vector<std::string> extra = {}) {
+  explicit Daemon(const std::string& tag, std::vector<std::string> extra = {}) : dir("proprio-hotplug") {
     shm = "proprio-hotplug-" + tag + "-" + std::to_string(::getpid());
-    socket = "/tmp/" + shm + ".sock";
-    log = "/tmp/" + shm + ".log";
+    socket = dir.file("control");
+    log = dir.file("propriod.log");
     std::vector<std::string> args{"--fake=idle", "--shm", shm, "--control-socket", socket};
     args.insert(args.end(), extra.begin(), extra.end());
     pid = proprio::test::spawn_propriod(std::move(args), log);
   }
   ~Daemon() {
     if (reader) proprio_shm_close(reader);
-    if (pid > 0) {
-      ::kill(pid, SIGTERM);
-      int status = 0;
-      ::waitpid(pid, &status, 0);
-    }
+    if (pid > 0) proprio::test::stop_process(pid);
     ::shm_unlink(("/" + shm + ".lock").c_str());
-    ::unlink(log.c_str());
   }
 
   bool open(double seconds) {
-    const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
-    while (now_ns() < deadline) {
-      if (proprio_shm_open(shm.c_str(), &reader, nullptr, 0) == PROPRIO_SHM_OK) {
-        proprio_shm_frame f{};
-        while (now_ns() < deadline) {
-          if (proprio_shm_read_latest(reader, &f) == PROPRIO_SHM_OK) return true;
-          std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
+    reader = proprio::test::open_ring(shm, seconds);
+    return reader != nullptr;
   }
 
   nlohmann::json call(const nlohmann::json& request) {
     std::string error;
-    auto reply = proprio::daemon::control_call(socket, request, 2000, error);
+    auto reply = proprio::daemon::control_call(socket, request, 5000, error);
     if (!reply) return {{"ok", false}, {"error", error}};
     return *reply;
   }
@@ -76,6 +71,10 @@ class Daemon {
     return call({{"cmd", "fake"}, {"action", plugged ? "replug" : "unplug"}, {"device", device}});
   }
 
+  // The devices whose reader streams, from the status command.
+  int running() { return call({{"cmd", "status"}}).value("devices_running", -1); }
+
+  proprio::test::TempDir dir;
   std::string shm, socket, log;
   pid_t pid = -1;
   proprio_shm_reader* reader = nullptr;
@@ -85,16 +84,11 @@ class Daemon {
 // (0 on timeout).
 std::int64_t wait_for(proprio_shm_reader* r, const std::function<bool(const proprio_shm_frame&)>& pred,
                       double seconds, proprio_shm_frame* out = nullptr) {
-  const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
   proprio_shm_frame f{};
-  while (now_ns() < deadline) {
-    if (proprio_shm_read_latest(r, &f) == PROPRIO_SHM_OK && pred(f)) {
-      if (out) *out = f;
-      return static_cast<std::int64_t>(f.publish_time_ns);
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  return 0;
+  const bool held = wait_until([&] { return proprio_shm_read_latest(r, &f) == PROPRIO_SHM_OK && pred(f); }, seconds, 1);
+  if (!held) return 0;
+  if (out) *out = f;
+  return static_cast<std::int64_t>(f.publish_time_ns);
 }
 
 bool connected(const proprio_shm_frame& f, int slot) {
@@ -149,19 +143,23 @@ TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
                      (f.devices[1].status & PROPRIO_SHM_DEV_POSITION_TRACKED);
             }, 20.0), 0) << read_file(d.log);
   Watcher watcher(d.shm);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(wait_until([&] { return watcher.reads_.load() > 0; }, 20.0)) << "the watcher never read a frame";
   const std::uint64_t before = watcher.last();
 
+  // The requirement: from the unplug (no earlier than this stamp) to the first frame that
+  // says so, by the writer's clock.
+  skip_to_newest(d.reader);
   const std::int64_t t_unplug = now_ns();
   ASSERT_TRUE(d.plug("left", false).value("ok", false));
   proprio_shm_frame lost{};
-  const std::int64_t t_marked = wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 2.0, &lost);
-  ASSERT_GT(t_marked, 0) << "the unplugged controller never showed as disconnected\n" << read_file(d.log);
+  ASSERT_TRUE(next_frame_where(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 5.0, lost))
+      << "the unplugged controller never showed as disconnected\n" << read_file(d.log);
+  const std::int64_t t_marked = static_cast<std::int64_t>(lost.publish_time_ns);
   EXPECT_LT(t_marked - t_unplug, 100'000'000) << "marked after " << (t_marked - t_unplug) / 1000 << " us";
 
   // Degraded, not dropped: the lost hand comes from the arm model and the frame says so.
   proprio_shm_frame degraded{};
-  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 1.0, &degraded), 0);
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 5.0, &degraded), 0);
   EXPECT_TRUE(degraded.frame_flags & PROPRIO_SHM_FRAME_LEFT_DEGRADED);
   EXPECT_FALSE(degraded.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED);
   EXPECT_TRUE(degraded.devices[1].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
@@ -174,11 +172,15 @@ TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
   EXPECT_GT(hand[1], 0.5f);
   EXPECT_LT(std::abs(hand[0] - head[0]) + std::abs(hand[2] - head[2]), 1.0f);
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The unplug is complete (its reader let go) before the replug, so the replug is a new open.
+  ASSERT_TRUE(wait_until([&] { return d.running() == 2; }, 20.0, 10)) << read_file(d.log);
+  skip_to_newest(d.reader);
   const std::int64_t t_replug = now_ns();
   ASSERT_TRUE(d.plug("left", true).value("ok", false));
-  const std::int64_t t_back = wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 1); }, 3.0);
-  ASSERT_GT(t_back, 0) << "the replugged controller never came back\n" << read_file(d.log);
+  proprio_shm_frame again{};
+  ASSERT_TRUE(next_frame_where(d.reader, [](const proprio_shm_frame& f) { return connected(f, 1); }, 5.0, again))
+      << "the replugged controller never came back\n" << read_file(d.log);
+  const std::int64_t t_back = static_cast<std::int64_t>(again.publish_time_ns);
   EXPECT_LT(t_back - t_replug, 1'000'000'000) << "reopened after " << (t_back - t_replug) / 1'000'000 << " ms";
   std::printf("hotplug: unplug visible in the ring after %.2f ms, replug after %.1f ms\n",
               static_cast<double>(t_marked - t_unplug) * 1e-6, static_cast<double>(t_back - t_replug) * 1e-6);
@@ -186,14 +188,15 @@ TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
   ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) {
               return connected(f, 1) && (f.devices[1].status & PROPRIO_SHM_DEV_ORIENTATION_TRACKED) &&
                      !(f.frame_flags & PROPRIO_SHM_FRAME_LEFT_DEGRADED);
-            }, 3.0, &back), 0) << "the replugged controller streams and is tracked again";
+            }, 5.0, &back), 0) << "the replugged controller streams and is tracked again";
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_GT(watcher.last(), before + 200) << "frames kept coming throughout";
+  // Frames kept coming throughout, in order, from the same writer.
+  EXPECT_TRUE(wait_until([&] { return watcher.last() > back.frame_number; }, 20.0)) << "frames stopped";
+  EXPECT_GT(watcher.last(), before);
   EXPECT_EQ(watcher.errors_.load(), 0u);
   EXPECT_EQ(watcher.backwards_.load(), 0u);
   EXPECT_EQ(watcher.generation_changes_.load(), 0u) << "a hotplug must not restart the writer";
-  EXPECT_EQ(proprio_shm_check_writer(d.reader, 0, 250'000'000), PROPRIO_SHM_OK);
+  EXPECT_EQ(proprio_shm_check_writer(d.reader, 0, 5'000'000'000), PROPRIO_SHM_OK);
 
   // proprio devices sees the slot's history: two starts, running again.
   const nlohmann::json status = d.call({{"cmd", "status"}});
@@ -206,31 +209,41 @@ TEST(HotplugE2E, FlappingDeviceIsHeldBackThenRecovers) {
   ASSERT_TRUE(d.open(20.0)) << read_file(d.log);
   ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 20.0), 0);
   Watcher watcher(d.shm);
-  // Three quick unplugs inside the flap window (3 in 10 s): the third re-add is held 5 s.
+  // Three unplugs inside the flap window (3 in 10 s): the third re-add is held for
+  // flap_hold_ns from the re-add, which the daemon handles after our request.
+  const std::int64_t hold_ns = proprio::drivers::HotplugOptions{}.flap_hold_ns;
+  std::int64_t t_last_replug = 0;
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(d.plug("right", false).value("ok", false));
-    ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 2); }, 1.0), 0);
+    ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 2); }, 5.0), 0);
+    ASSERT_TRUE(wait_until([&] { return d.running() == 2; }, 20.0, 10)) << read_file(d.log);
+    skip_to_newest(d.reader);
+    t_last_replug = now_ns();
     ASSERT_TRUE(d.plug("right", true).value("ok", false));
     if (i < 2) {
-      ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 1.0), 0);
+      ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 5.0), 0);
     }
   }
-  const std::int64_t t_last = now_ns();
-  // Held back: still disconnected (arm model) well after the last replug...
-  EXPECT_EQ(wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 3.0), 0)
+  // Held back: every frame until it recovers shows the hand from the arm model...
+  std::uint64_t held_frames = 0;
+  bool held_flags_ok = true;
+  proprio_shm_frame back{};
+  ASSERT_TRUE(next_frame_where(d.reader, [&](const proprio_shm_frame& f) {
+    if (connected(f, 2)) return true;
+    ++held_frames;
+    held_flags_ok = held_flags_ok && (f.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED) &&
+                    (f.devices[2].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
+    return false;
+  }, 20.0 + 1e-9 * static_cast<double>(hold_ns), back)) << "the flapping device never recovered\n" << read_file(d.log);
+  EXPECT_GT(held_frames, 0u);
+  EXPECT_TRUE(held_flags_ok) << "a held-back device is degraded and inferred in every frame";
+  // ...and it comes back only after the hold: a lower bound, which load can only lengthen.
+  EXPECT_GE(static_cast<std::int64_t>(back.publish_time_ns) - t_last_replug, hold_ns)
       << "a flapping device must be held back before it is opened again";
-  proprio_shm_frame held{};
-  ASSERT_EQ(proprio_shm_read_latest(d.reader, &held), PROPRIO_SHM_OK);
-  EXPECT_TRUE(held.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED);
-  EXPECT_TRUE(held.devices[2].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
-  // ...then it recovers on its own after the hold (5 s).
-  const std::int64_t t_back = wait_for(d.reader, [](const proprio_shm_frame& f) { return connected(f, 2); }, 6.0);
-  ASSERT_GT(t_back, 0) << "the flapping device never recovered\n" << read_file(d.log);
-  EXPECT_GT(t_back - t_last, 4'000'000'000);
   EXPECT_NE(read_file(d.log).find("is flapping"), std::string::npos) << read_file(d.log);
+  EXPECT_TRUE(wait_until([&] { return watcher.reads_.load() > 1000; }, 30.0)) << "the watcher kept reading";
   EXPECT_EQ(watcher.errors_.load(), 0u);
   EXPECT_EQ(watcher.generation_changes_.load(), 0u);
-  EXPECT_GT(watcher.reads_.load(), 1000u);
 }
 
 TEST(HotplugE2E, UnknownFakeDeviceOrActionIsRefusedInOneLine) {

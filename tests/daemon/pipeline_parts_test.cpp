@@ -61,14 +61,17 @@ TEST(Doorbell, WakesTheWaiterOnARingAndTimesOutWithout) {
   const std::uint32_t seen = bell.seq();
   const std::int64_t t0 = monotonic_now_ns();
   EXPECT_FALSE(bell.wait(seen, t0 + 20'000'000));
-  EXPECT_GE(monotonic_now_ns() - t0, 20'000'000);
+  EXPECT_GE(monotonic_now_ns() - t0, 20'000'000) << "a wait without a ring lasts until its deadline, never less";
+  // A ring ends the wait long before its deadline (a minute): a waiter that only woke at the
+  // deadline would take the full minute. The ringer's pause is only there so that the ring
+  // usually finds the waiter asleep; a ring before the wait passes the same way.
   std::thread ringer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     bell.ring();
   });
   const std::int64_t t1 = monotonic_now_ns();
-  EXPECT_TRUE(bell.wait(seen, t1 + 5'000'000'000));
-  EXPECT_LT(monotonic_now_ns() - t1, 2'000'000'000);
+  EXPECT_TRUE(bell.wait(seen, t1 + 60'000'000'000));
+  EXPECT_LT(monotonic_now_ns() - t1, 30'000'000'000);
   ringer.join();
   EXPECT_TRUE(bell.wait(seen, 0)) << "a ring before the wait is not lost";
 }

@@ -1,5 +1,6 @@
 // A propriod child process for the control tests: its own control socket, shm name and
-// scratch folder; started with extra arguments, stopped with SIGTERM.
+// scratch folder; started with extra arguments, stopped with SIGTERM. The file, shell and
+// waiting helpers come from tests/common.
 #pragma once
 
 #include <sys/types.h>
@@ -9,13 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "proprio_test/process.hpp"
+#include "proprio_test/temp_dir.hpp"
+
 namespace proprio::test {
 
 std::string shared_dir();  // ../shared (data + tools), from the build
-bool exists(const std::string& path);
-std::string read_text(const std::string& path);
-// Runs a shell command; returns its exit status and fills `output` with stdout+stderr.
-int run(const std::string& command, std::string& output);
 
 class Daemon {
  public:
@@ -33,17 +33,18 @@ class Daemon {
   // `proprio ARGS --socket S`, its exit status; output gets stdout+stderr.
   int proprio(const std::string& args, std::string& output) const;
 
-  [[nodiscard]] const std::string& dir() const { return dir_; }
+  [[nodiscard]] const std::string& dir() const { return dir_.path(); }
   [[nodiscard]] const std::string& socket() const { return socket_; }
   [[nodiscard]] const std::string& shm() const { return shm_; }
-  [[nodiscard]] std::string log() const { return read_text(dir_ + "/propriod.log"); }
+  // Every run's stderr, appended.
+  [[nodiscard]] std::string log() const { return read_file(dir_.file("propriod.log")); }
   [[nodiscard]] pid_t pid() const { return pid_; }
 
  private:
-  std::string dir_, socket_, shm_;
+  TempDir dir_{"proprio-ctl"};
+  std::string socket_, shm_;
   pid_t pid_ = -1;
   int exit_code_ = -1;  // of the last run that ended (-1: none, or killed)
-  int runs_ = 0;
 };
 
 }  // namespace proprio::test

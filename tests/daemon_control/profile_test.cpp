@@ -23,7 +23,7 @@ TEST(ControlProfiles, SaveSetListAndTheActiveProfileSurvivesARestart) {
   ASSERT_EQ(d.proprio("calibrate tpose --height 1.62 --arm-span 1.40", out), 0) << out;
   ASSERT_EQ(d.proprio("profile save alice", out), 0) << out;
   EXPECT_NE(out.find("saved: " + state + "/profiles/alice.toml"), std::string::npos) << out;
-  const std::string toml = read_text(state + "/profiles/alice.toml");
+  const std::string toml = read_file(state + "/profiles/alice.toml");
   EXPECT_NE(toml.find("manual_height_m = 1.6200"), std::string::npos) << toml;
   ASSERT_EQ(d.proprio("calibrate tpose --height 1.95 --arm-span 1.70", out), 0) << out;
   ASSERT_EQ(d.proprio("profile save tall", out), 0) << out;
@@ -62,7 +62,7 @@ TEST(ControlProfiles, BadRequestsGetOneLineAndChangeNothing) {
   // A hand-edited file with a typo is refused with its line, and the body stays as it was.
   ASSERT_EQ(call_ok(d, {{"cmd", "profile"}, {"action", "save"}, {"name", "carol"}})["ok"], true);
   std::string ignored;
-  run("printf 'manual_height_m = 1.7\\nmanual_hieght_m = 1.8\\n' > '" + state + "/profiles/carol.toml'", ignored);
+  run_command("printf 'manual_height_m = 1.7\\nmanual_hieght_m = 1.8\\n' > '" + state + "/profiles/carol.toml'", ignored);
   const json typo = call_ok(d, {{"cmd", "profile"}, {"action", "set"}, {"name", "carol"}});
   EXPECT_EQ(typo["error"], state + "/profiles/carol.toml:2: unknown key 'manual_hieght_m' (measured_height_m, "
                                    "measured_wrist_span_m, manual_height_m, manual_wrist_span_m)");

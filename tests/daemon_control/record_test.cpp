@@ -19,6 +19,7 @@
 #include "daemon_process.hpp"
 #include "proprio/daemon/control.hpp"
 #include "proprio/drivers/fake/bvh.hpp"
+#include "proprio_test/ring.hpp"
 
 namespace proprio::test {
 namespace {
@@ -32,7 +33,7 @@ std::string clip_path() { return shared_dir() + "/data/mocap/" + kClipName + ".b
 
 std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
   std::vector<std::vector<double>> rows;
-  std::istringstream in(read_text(path));
+  std::istringstream in(read_file(path));
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
@@ -64,15 +65,28 @@ pid_t start_record(const Daemon& d, const std::vector<std::string>& args, const 
 }
 
 int wait_pid(pid_t pid, double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
+  int code = -2;
+  const bool ended = wait_until([&] {
     int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (::waitpid(pid, &status, WNOHANG) != pid) return false;
+    code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return true;
+  }, seconds, 10);
+  if (!ended) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
   }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
-  return -2;
+  return code;
+}
+
+// Lines after the BVH header's "Frame Time:" line: the frames the writer thread has written.
+std::size_t bvh_frames_written(const std::string& path) {
+  const std::string text = read_file(path);
+  const std::size_t at = text.find("Frame Time:");
+  if (at == std::string::npos) return 0;
+  std::size_t lines = 0;
+  for (std::size_t i = text.find('\n', at); i != std::string::npos; i = text.find('\n', i + 1)) ++lines;
+  return lines > 0 ? lines - 1 : 0;  // the last one may be partial
 }
 
 class RecordReplay : public ::testing::Test {
@@ -109,12 +123,12 @@ TEST_F(RecordReplay, JointsCsvHasOneRowPerClipFrameLikePropriodRecord) {
   // The in-process recorder of the same replay writes the same bytes.
   const std::string reference = d.dir() + "/ref.csv";
   std::string output;
-  ASSERT_EQ(run(std::string(PROPRIO_BIN_DIR) + "/propriod --fake-replay '" + clip_path() +
+  ASSERT_EQ(run_command(std::string(PROPRIO_BIN_DIR) + "/propriod --fake-replay '" + clip_path() +
                     "' --deterministic --seed 7 --shm '" + d.shm() + "-ref' --control-socket '" + d.dir() +
                     "/ref.sock' --record '" + reference + "'",
                 output),
             0) << output;
-  EXPECT_EQ(read_text(reference), read_text(out));
+  EXPECT_EQ(read_file(reference), read_file(out));
 }
 
 TEST_F(RecordReplay, BvhParsesAndItsForwardKinematicsMatchesTheSolvedJoints) {
@@ -126,7 +140,7 @@ TEST_F(RecordReplay, BvhParsesAndItsForwardKinematicsMatchesTheSolvedJoints) {
   auto clip = fake::load_bvh_file(bvh, error);
   ASSERT_TRUE(clip) << error;
   ASSERT_EQ(clip->frame_count(), clip_frames_);
-  EXPECT_NE(read_text(bvh).find("Frames: " + std::to_string(clip_frames_) + " "), std::string::npos);
+  EXPECT_NE(read_file(bvh).find("Frames: " + std::to_string(clip_frames_) + " "), std::string::npos);
   ASSERT_EQ(clip->joints[0].name, "hips");
   EXPECT_EQ(clip->joints[0].channels.size(), 6u);
   EXPECT_EQ(clip->joints[1].channels.size(), 3u);
@@ -171,7 +185,7 @@ TEST_F(RecordReplay, BvhParsesAndItsForwardKinematicsMatchesTheSolvedJoints) {
   // bvh_eval.py reads it too (joint names map, units metres, Y up).
   if (exists(shared_dir() + "/tools/bvh_eval.py")) {
     std::string info;
-    ASSERT_EQ(run("/usr/bin/python3 " + shared_dir() + "/tools/bvh_eval.py info '" + bvh + "'", info), 0) << info;
+    ASSERT_EQ(run_command("/usr/bin/python3 " + shared_dir() + "/tools/bvh_eval.py info '" + bvh + "'", info), 0) << info;
     EXPECT_NE(info.find("frames: " + std::to_string(clip_frames_)), std::string::npos) << info;
     EXPECT_NE(info.find("units: m (1.00000 m/unit)  up axis in file: y"), std::string::npos) << info;
   }
@@ -200,12 +214,17 @@ TEST(RecordRealTime, SecondsEndTheRecordingWithEveryFrameCounted) {
   unsigned long long frames = 0, dropped = 0;
   ASSERT_EQ(std::sscanf(cli.substr(cli.find("recorded ")).c_str(), "recorded %llu frames (%llu dropped)", &frames,
                         &dropped), 2) << cli;
-  EXPECT_EQ(rows.size(), frames);
-  EXPECT_GT(frames, 300u);  // 500 Hz for 1 s, on a busy machine somewhat fewer ticks
-  EXPECT_LE(frames, 501u);
-  ASSERT_FALSE(rows.empty());
-  EXPECT_LT(rows.back()[1], 1.0);  // time_s of the last row: within the second
+  EXPECT_EQ(rows.size(), frames) << "every frame the reply counts is in the file";
+  ASSERT_GT(rows.size(), 1u);
+  // Rows are numbered from 0, their times start at 0, strictly increase and stay inside the
+  // second (the first frame at or past it ends the recording, and is not written).
+  EXPECT_EQ(rows.front()[1], 0.0);
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i][0], static_cast<double>(i));
+  for (std::size_t i = 1; i < rows.size(); ++i) ASSERT_GT(rows[i][1], rows[i - 1][1]) << "row " << i;
+  EXPECT_LT(rows.back()[1], 1.0);
+  // The solver's 500 Hz grid bounds how many frames a second can hold, however late the
+  // machine ran it (no lower bound: how fast is bench/'s business).
+  EXPECT_LE(frames, proprio::test::grid_max_frames(500.0, 1.0));
   EXPECT_EQ(d.stop(), 0);
 }
 
@@ -214,10 +233,11 @@ TEST(RecordRealTime, CtrlCStopsAndTheBvhIsComplete) {
   ASSERT_TRUE(d.start({"--fake=wave"})) << d.log();
   const std::string out = d.dir() + "/wave.bvh", log = d.dir() + "/record.log";
   const pid_t cli = start_record(d, {"--out", out}, log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Interrupt once the writer has put some frames in the file, not after a fixed time.
+  EXPECT_TRUE(wait_until([&] { return bvh_frames_written(out) > 100; }, 60.0, 10)) << read_file(log) << d.log();
   ::kill(cli, SIGINT);
-  ASSERT_EQ(wait_pid(cli, 20.0), 0) << read_text(log);
-  const std::string said = read_text(log);
+  ASSERT_EQ(wait_pid(cli, 20.0), 0) << read_file(log);
+  const std::string said = read_file(log);
   unsigned long long frames = 0, dropped = 0;
   ASSERT_NE(said.find("recorded "), std::string::npos) << said;
   ASSERT_EQ(std::sscanf(said.substr(said.find("recorded ")).c_str(), "recorded %llu frames (%llu dropped)", &frames,
@@ -227,10 +247,14 @@ TEST(RecordRealTime, CtrlCStopsAndTheBvhIsComplete) {
   auto clip = fake::load_bvh_file(out, error);
   ASSERT_TRUE(clip) << error;
   EXPECT_EQ(clip->frame_count(), frames);
-  EXPECT_NE(read_text(out).find("Frames: " + std::to_string(frames) + " "), std::string::npos);
-  // The measured mean period of the solver's ticks (500 Hz nominal; a busy machine ticks less).
-  EXPECT_GT(clip->frame_time_s, 0.0019);
-  EXPECT_LT(clip->frame_time_s, 0.0035);
+  EXPECT_NE(read_file(out).find("Frames: " + std::to_string(frames) + " "), std::string::npos);
+  // The measured mean period of the solver's ticks: never shorter than the 500 Hz grid allows
+  // (a busy machine only ticks later), and a period, not a clip's 1/60 or 1/90 s.
+  // n frames span n - 1 periods, and the grid fits at most span * 500 + 16 frames in a span.
+  const double n = static_cast<double>(frames);
+  const double slack = static_cast<double>(proprio::test::grid_max_frames(500.0, 0.0));
+  EXPECT_GE(clip->frame_time_s, (n - slack) / (500.0 * (n - 1.0)) - 1e-6);  // the field's rounding
+  EXPECT_LT(clip->frame_time_s, 0.01);
   EXPECT_EQ(d.stop(), 0);
 }
 
@@ -256,7 +280,7 @@ TEST(RecordErrors, EachBadRequestGetsOneLineAndLosesNothing) {
   }
   // BVH needs a seekable file: a pipe is refused.
   std::string out;
-  EXPECT_EQ(run(std::string(PROPRIO_BIN_DIR) + "/proprio record --socket '" + d.socket() +
+  EXPECT_EQ(run_command(std::string(PROPRIO_BIN_DIR) + "/proprio record --socket '" + d.socket() +
                     "' --out - --format bvh 2>&1 | cat",
                 out),
             0);  // the pipeline's status is cat's; the message is what matters
@@ -269,14 +293,15 @@ TEST(RecordErrors, EachBadRequestGetsOneLineAndLosesNothing) {
   // One recording at a time; the refused one leaves no file behind.
   const std::string first = d.dir() + "/first.csv", log = d.dir() + "/first.log";
   const pid_t running = start_record(d, {"--out", first}, log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The first recording is running once rows reach its file (the daemon accepted it before).
+  EXPECT_TRUE(wait_until([&] { return read_csv_rows(first).size() > 50; }, 60.0, 10)) << read_file(log) << d.log();
   EXPECT_EQ(d.proprio("record --out '" + d.dir() + "/second.csv'", out), 1);
   EXPECT_NE(out.find("a recording is already running; stop it first (proprio record --stop)"), std::string::npos)
       << out;
   EXPECT_FALSE(exists(d.dir() + "/second.csv"));
   EXPECT_EQ(d.proprio("record --stop", out), 0) << out;
-  EXPECT_EQ(wait_pid(running, 20.0), 0) << read_text(log);
-  EXPECT_NE(read_text(log).find("recorded "), std::string::npos) << read_text(log);
+  EXPECT_EQ(wait_pid(running, 20.0), 0) << read_file(log);
+  EXPECT_NE(read_file(log).find("recorded "), std::string::npos) << read_file(log);
   EXPECT_GT(read_csv_rows(first).size(), 50u);
   EXPECT_EQ(d.stop(), 0);
 }

@@ -5,7 +5,8 @@
 #include <mutex>
 
 #include "proprio/daemon/control.hpp"
-#include "temp_dir.hpp"
+#include "proprio_test/process.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::daemon {
 namespace {

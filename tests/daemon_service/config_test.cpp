@@ -4,7 +4,7 @@
 #include <cstdlib>
 
 #include "proprio/daemon/config.hpp"
-#include "temp_dir.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::daemon {
 namespace {

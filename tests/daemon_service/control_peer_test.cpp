@@ -8,7 +8,7 @@
 #include <array>
 
 #include "proprio/daemon/control.hpp"
-#include "temp_dir.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::daemon {
 namespace {

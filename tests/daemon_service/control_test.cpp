@@ -14,7 +14,7 @@
 
 #include "proprio/daemon/config.hpp"
 #include "proprio/daemon/control.hpp"
-#include "temp_dir.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::daemon {
 namespace {

@@ -5,7 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "temp_dir.hpp"
+#include "proprio_test/process.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::test {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "proprio/daemon/notify.hpp"
-#include "temp_dir.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::daemon {
 namespace {

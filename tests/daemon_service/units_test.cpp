@@ -7,7 +7,8 @@
 #include <regex>
 #include <sstream>
 
-#include "temp_dir.hpp"
+#include "proprio_test/process.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace proprio::test {
 namespace {

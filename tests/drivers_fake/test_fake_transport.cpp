@@ -49,23 +49,27 @@ TEST(FakeTransport, ServesReportsInOrderThenTimesOut) {
 }
 
 TEST(FakeTransport, RealTimePacingFollowsReportTimesScaledBySpeed) {
-  // 11 reports 20 ms apart = 200 ms of device time, played at 2x: ~100 ms of wall time.
+  // 11 reports 20 ms apart = 200 ms of device time, played at 2x: report i is due 10 i ms
+  // after the first read. Never early: a blocking read returns report i no sooner than that.
   FakeHidTransport t(fake_id(), std::make_unique<ListReportSource>(reports(11, 20'000'000)),
                      {Pacing::real_time, 2.0});
   std::array<std::uint8_t, 64> buf{};
   const auto start = std::chrono::steady_clock::now();
-  int got = 0;
-  int timeouts = 0;
-  while (got < 11) {
-    const IoResult r = t.read_input(buf, 5);
-    if (r.status == IoStatus::ok) ++got;
-    else if (r.status == IoStatus::timeout) ++timeouts;
-    else FAIL() << t.last_error();
+  for (int got = 0; got < 11;) {
+    const IoResult r = t.read_input(buf, 1000);
+    if (r.status == IoStatus::timeout) continue;
+    ASSERT_EQ(r.status, IoStatus::ok) << t.last_error();
+    EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(10 * got)) << "report " << got;
+    ++got;
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(ms, 95.0);
-  EXPECT_LT(ms, 400.0);  // generous for a loaded 2-core CI machine
-  EXPECT_GT(timeouts, 0);  // a 5 ms timeout expires between 10 ms-apart reports
+  // Scaled, not 1x: once 150 ms have passed (a sleep never returns early), every report of
+  // the 100 ms the clip takes at 2x is due, so none has to be waited for. At 1x the last one
+  // would still be 50 ms away.
+  FakeHidTransport u(fake_id(), std::make_unique<ListReportSource>(reports(11, 20'000'000)),
+                     {Pacing::real_time, 2.0});
+  ASSERT_EQ(u.read_input(buf, 0).status, IoStatus::ok);  // the first is due at once
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  for (int i = 1; i < 11; ++i) EXPECT_EQ(u.read_input(buf, 0).status, IoStatus::ok) << "report " << i;
 }
 
 TEST(FakeTransport, FeatureRepliesAreServedInSequenceAndRestartOnReplug) {
@@ -101,19 +105,22 @@ TEST(FakeTransport, RecordsWhatTheHostSends) {
 }
 
 TEST(FakeTransport, UnpluggedDeviceReportsDisconnectedEvenToABlockedReader) {
-  FakeHidTransport t(fake_id(), std::make_unique<ListReportSource>(reports(2, 10'000'000'000)),
+  FakeHidTransport t(fake_id(), std::make_unique<ListReportSource>(reports(2, 100'000'000'000)),
                      {Pacing::real_time, 1.0});
   std::array<std::uint8_t, 64> buf{};
   ASSERT_EQ(t.read_input(buf, 0).status, IoStatus::ok);  // the first report is due at once
+  // The pause only makes it likely that the reader is asleep when the unplug comes; an
+  // unplug before the read ends it the same way.
   std::thread unplugger([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
     t.unplug();
   });
   const auto start = std::chrono::steady_clock::now();
-  const IoResult r = t.read_input(buf, 5000);  // the next report is 10 s away
+  const IoResult r = t.read_input(buf, 60'000);  // the next report is 100 s away, the timeout 60 s
   unplugger.join();
   EXPECT_EQ(r.status, IoStatus::disconnected);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  // Woken by the unplug, not by the timeout: a reader left to sleep would take the full minute.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
   EXPECT_EQ(t.get_feature(buf).status, IoStatus::disconnected);
   EXPECT_EQ(t.send_feature(buf).status, IoStatus::disconnected);
   EXPECT_FALSE(t.plugged());

@@ -1,7 +1,7 @@
 # The shared-memory contract: ABI layout (C and C++ views, -m32), the ring under a
 # multi-process fuzz, and the writer's lifecycle (restart, crash, bad segments).
 add_library(shm_test_support STATIC test_segment.cpp abi_layout_c.c)
-target_link_libraries(shm_test_support PUBLIC proprio_daemon_core proprio_shm GTest::gtest)
+target_link_libraries(shm_test_support PUBLIC proprio_daemon_core proprio_shm proprio_test_support GTest::gtest)
 proprio_warnings(shm_test_support)
 
 proprio_add_gtest(NAME shm_abi_test SOURCES abi_test.cpp LIBS shm_test_support)

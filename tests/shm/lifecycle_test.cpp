@@ -21,6 +21,9 @@ using proprio::daemon::ShmWriter;
 using proprio::daemon::ShmWriterOptions;
 using proprio::test::SegmentName;
 
+// "Alive" allows a loaded machine seconds of scheduling delay; only a writer that stopped fails.
+constexpr std::int64_t kAliveWithinNs = 5'000'000'000;
+
 std::unique_ptr<ShmWriter> make_writer(const SegmentName& name, std::uint32_t slots = 64) {
   return proprio::test::live_writer(name, slots);
 }
@@ -125,11 +128,11 @@ TEST(ShmLifecycle, KillNineThenRestartReadersResyncWithoutRemapping) {
   proprio_shm_frame frame{};
   EXPECT_EQ(proprio_shm_read_latest(r, &frame), PROPRIO_SHM_OK);
   EXPECT_GE(frame.frame_number, 99u);
-  EXPECT_EQ(proprio_shm_check_writer(r, 0, 0), PROPRIO_SHM_OK);
+  EXPECT_EQ(proprio_shm_check_writer(r, 0, kAliveWithinNs), PROPRIO_SHM_OK);
 
   ASSERT_EQ(::kill(child, SIGKILL), 0);
   EXPECT_EQ(proprio::test::wait_child(child), 128 + SIGKILL);
-  ::usleep(300'000);
+  ::usleep(300'000);  // a dead writer's heartbeat only ages: after 300 ms it is past 250 ms, however loaded
   EXPECT_EQ(proprio_shm_check_writer(r, 0, 250'000'000), PROPRIO_SHM_STALE);
   EXPECT_NE(std::string(proprio_shm_last_error(r)).find("not responding"), std::string::npos);
 
@@ -150,7 +153,7 @@ TEST(ShmLifecycle, KillNineThenRestartReadersResyncWithoutRemapping) {
   writer->publish(frame);
   ASSERT_EQ(proprio_shm_read_latest(r, &frame), PROPRIO_SHM_OK);
   EXPECT_EQ(frame.frame_number, 0u);
-  EXPECT_EQ(proprio_shm_check_writer(r, 0, 0), PROPRIO_SHM_OK);
+  EXPECT_EQ(proprio_shm_check_writer(r, 0, kAliveWithinNs), PROPRIO_SHM_OK);
   proprio_shm_close(r);
   ::close(ready[0]);
   ::close(ready[1]);

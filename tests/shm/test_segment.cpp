@@ -74,12 +74,6 @@ int wait_child(pid_t pid) {
   return -1;
 }
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 std::unique_ptr<daemon::ShmWriter> live_writer(const SegmentName& name, std::uint32_t slots) {
   std::string error;
   daemon::ShmWriterOptions options;

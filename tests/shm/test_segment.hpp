@@ -11,6 +11,7 @@
 
 #include "proprio/daemon/shm_writer.hpp"
 #include "proprio/shm.h"
+#include "proprio_test/process.hpp"  // now_ns
 
 namespace proprio::test {
 
@@ -37,8 +38,6 @@ void fill_pattern(proprio_shm_frame& frame, std::uint64_t tag) noexcept;
 pid_t spawn(const std::function<int()>& fn);
 // Waits for pid; returns its exit code, or 128 + signal.
 int wait_child(pid_t pid);
-
-[[nodiscard]] std::int64_t now_ns();
 
 // A writer on `name` that is already LIVE; nullptr (with a test failure) when it cannot start.
 std::unique_ptr<daemon::ShmWriter> live_writer(const SegmentName& name, std::uint32_t slots = 64);
