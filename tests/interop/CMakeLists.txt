@@ -3,10 +3,7 @@
 # Reported as SKIPPED, never passed, when blender is not installed.
 proprio_add_gtest(NAME interop_blender_test
   SOURCES blender_bvh_test.cpp ${PROJECT_SOURCE_DIR}/tests/daemon_control/daemon_process.cpp
-  LIBS proprio_daemon_core proprio_ik proprio_drivers nlohmann_json::nlohmann_json
+  LIBS proprio_daemon_core proprio_ik proprio_drivers proprio_test_support nlohmann_json::nlohmann_json
   TIMEOUT 900 LABELS "e2e")
 target_include_directories(interop_blender_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/daemon_control)
-if(TARGET proprio_test_support)  # the shared test helpers daemon_process.cpp builds on, once present
-  target_link_libraries(interop_blender_test PRIVATE proprio_test_support)
-endif()
 add_dependencies(interop_blender_test propriod proprio)

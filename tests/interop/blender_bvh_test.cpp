@@ -11,10 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,7 +51,7 @@ std::string find_blender() {
 // row comes back empty, so the comparison fails instead of reading past it.
 std::vector<std::vector<glm::dvec3>> read_solved_joints(const std::string& path) {
   std::vector<std::vector<glm::dvec3>> rows;
-  std::ifstream in(path);
+  std::istringstream in(read_file(path));
   std::string line, cell;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
@@ -110,17 +108,14 @@ TEST_F(BlenderImport, RecordedBvhImportsAsOurSkeletonWithOurJointPositions) {
   ASSERT_EQ(recorded, source->frame_count()) << cli;  // a deterministic replay keeps every clip frame
 
   const std::string report = bvh_run.dir() + "/blender.json";
-  const std::string blender_log = bvh_run.dir() + "/blender.log";
-  const int status = std::system(("'" + blender_ + "' -b --factory-startup --python-exit-code 3 --python '" +
-                                  std::string(PROPRIO_SOURCE_DIR) + "/tests/interop/blender_import_bvh.py' -- '" +
-                                  bvh + "' '" + report + "' > '" + blender_log + "' 2>&1")
-                                     .c_str());
-  std::stringstream output;
-  output << std::ifstream(blender_log).rdbuf();
-  std::printf("%s", output.str().c_str());  // Blender's version line and its importer's messages
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "blender exit status " << status;
-  std::ifstream report_in(report);
-  const json b = json::parse(report_in);
+  std::string output;
+  const int rc = run_command("'" + blender_ + "' -b --factory-startup --python-exit-code 3 --python '" +
+                                 std::string(PROPRIO_SOURCE_DIR) + "/tests/interop/blender_import_bvh.py' -- '" + bvh +
+                                 "' '" + report + "'",
+                             output);
+  std::printf("%s", output.c_str());  // Blender's version line and its importer's messages
+  ASSERT_EQ(rc, 0) << "blender exit status";
+  const json b = json::parse(read_file(report));
   std::printf("Blender %s imported %llu recorded frames\n", b.at("blender_version").get<std::string>().c_str(),
               recorded);
   if (b.at("rU_shim").get<bool>()) {
@@ -130,7 +125,7 @@ TEST_F(BlenderImport, RecordedBvhImportsAsOurSkeletonWithOurJointPositions) {
   }
   EXPECT_EQ(b.at("operator_result"), json::array({"FINISHED"}));
   // Nothing we wrote looked like a zero-length bone to Blender (it would move that bone's tail).
-  EXPECT_EQ(output.str().find("zero length"), std::string::npos);
+  EXPECT_EQ(output.find("zero length"), std::string::npos);
 
   // Frames. Blender's parser reads the header's padded "Frames:" field and every motion row.
   EXPECT_EQ(b.at("header_frames").get<unsigned long long>(), recorded);
