@@ -11,6 +11,8 @@ namespace proprio::test {
 
 std::string shared_dir() { return PROPRIO_SHARED_DIR; }
 
+std::string mocap_clip(const std::string& name) { return shared_dir() + "/data/mocap/" + name + ".bvh"; }
+
 Daemon::Daemon() {
   socket_ = dir_.file("control");
   static int counter = 0;

@@ -16,6 +16,8 @@
 namespace proprio::test {
 
 std::string shared_dir();  // ../shared (data + tools), from the build
+// <shared>/data/mocap/<name>.bvh, the clips the replay tests record (may be absent: skip).
+std::string mocap_clip(const std::string& name);
 
 class Daemon {
  public:

@@ -27,9 +27,7 @@ namespace {
 using nlohmann::json;
 namespace fake = drivers::fake;
 
-const std::string kClipName = "cmu_002_06";
-
-std::string clip_path() { return shared_dir() + "/data/mocap/" + kClipName + ".bvh"; }
+std::string clip_path() { return mocap_clip("cmu_002_06"); }
 
 std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
   std::vector<std::vector<double>> rows;

@@ -12,6 +12,7 @@
 
 #include "proprio/drivers/fake/bvh.hpp"
 #include "proprio/drivers/fake/bvh_motion.hpp"
+#include "proprio_test/temp_dir.hpp"
 #include "shared_data.hpp"
 
 namespace fs = std::filesystem;
@@ -76,8 +77,8 @@ TEST_P(BvhReplayVsScorer, DevicePosesEqualBvhEvalExport) {
   const std::string py = proprio::test::python_with_numpy();
   if (py.empty()) GTEST_SKIP() << "SKIPPED LOUDLY: no python3 with numpy (apt-get install -y python3-numpy)";
 
-  const fs::path out = fs::temp_directory_path() / ("proprio_fake_bvh_" + std::to_string(::getpid()));
-  fs::create_directories(out);
+  const proprio::test::TempDir tmp("proprio-fake-bvh");
+  const fs::path out = tmp.path();
   const fs::path prefix = out / fs::path(GetParam()).stem();
   const std::string cmd = py + " " + tool.string() + " export " + bvh.string() + " --out-prefix " +
                           prefix.string() + " >/dev/null";
@@ -119,7 +120,6 @@ TEST_P(BvhReplayVsScorer, DevicePosesEqualBvhEvalExport) {
   EXPECT_LT(worst_mm, 1.0);
   EXPECT_LT(worst_deg, 0.5);
   EXPECT_EQ(label_match, sparse.rows.size()) << "ground-truth posture labels differ from bvh_eval.py";
-  fs::remove_all(out);
 }
 
 INSTANTIATE_TEST_SUITE_P(RealClips, BvhReplayVsScorer,

@@ -2,4 +2,4 @@
 # rules file, DeviceSession and HotplugManager through an in-test fake transport.
 file(GLOB PROPRIO_TRANSPORT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 proprio_add_gtest(NAME test_drivers_transport SOURCES ${PROPRIO_TRANSPORT_TEST_SOURCES}
-  LIBS proprio::drivers PkgConfig::LIBUSB)
+  LIBS proprio::drivers proprio_test_support PkgConfig::LIBUSB)

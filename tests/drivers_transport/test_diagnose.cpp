@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "proprio/drivers/diagnose.hpp"
+#include "proprio_test/temp_dir.hpp"
 
 namespace pd = proprio::drivers;
 
@@ -112,7 +113,8 @@ TEST(Diagnose, NoDeviceLine) {
 }
 
 TEST(Diagnose, FindRulesLooksInEachDirectoryInOrder) {
-  const auto root = std::filesystem::temp_directory_path() / ("proprio-rules-" + std::to_string(::getpid()));
+  const proprio::test::TempDir tmp("proprio-rules");
+  const std::filesystem::path root = tmp.path();
   std::filesystem::create_directories(root / "etc");
   std::filesystem::create_directories(root / "lib");
   const std::string etc = (root / "etc").string(), lib = (root / "lib").string();
@@ -122,11 +124,11 @@ TEST(Diagnose, FindRulesLooksInEachDirectoryInOrder) {
   EXPECT_EQ(pd::find_rules(dirs).installed_path, (root / "lib" / "70-proprio.rules").string());
   std::ofstream(root / "etc" / "70-proprio.rules") << "# test\n";
   EXPECT_EQ(pd::find_rules(dirs).installed_path, (root / "etc" / "70-proprio.rules").string());
-  std::filesystem::remove_all(root);
 }
 
 TEST(Diagnose, CheckAccessOnFiles) {
-  const auto path = std::filesystem::temp_directory_path() / ("proprio-access-" + std::to_string(::getpid()));
+  const proprio::test::TempDir tmp("proprio-access");
+  const std::filesystem::path path = tmp.file("x");
   std::ofstream(path) << "x";
   pd::AccessCheck a = pd::check_access(path.string());
   EXPECT_TRUE(a.can_read);
