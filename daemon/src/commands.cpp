@@ -33,7 +33,7 @@ std::optional<CommandReply> CommandChannel::take(std::uint32_t id) {
   return found;
 }
 
-std::size_t CommandChannel::parked() noexcept {
+std::size_t CommandChannel::parked() {
   collect();
   return arrived_.size();
 }

@@ -59,7 +59,7 @@ class CommandChannel {
   std::optional<CommandReply> call(const Command& command, int timeout_ms);
   // Replies that arrived and were not taken yet (a recording's attach/detach between its
   // polls). A reply nobody will take would stay here: tests check there is none.
-  [[nodiscard]] std::size_t parked() noexcept;
+  [[nodiscard]] std::size_t parked();
 
   // Solver side (one thread). Never blocks, never allocates: a full reply queue drops the
   // reply (its caller times out); the doorbell makes a system call only while a caller waits.
