@@ -29,9 +29,7 @@ namespace {
 using nlohmann::json;
 namespace fake = drivers::fake;
 
-const std::string kClipName = "cmu_002_06";
-
-std::string clip_path() { return shared_dir() + "/data/mocap/" + kClipName + ".bvh"; }
+std::string clip_path() { return mocap_clip("cmu_002_06"); }
 
 // PROPRIO_BLENDER if set, else `blender` on PATH; empty when there is none.
 std::string find_blender() {
