@@ -43,8 +43,8 @@ class SlowSolver {
         r.id = c.id;
         r.type = c.type;
         r.ok = true;
+        ++answered_;  // before the reply: a caller that has its reply sees the count
         channel_.reply(r);
-        ++answered_;
       }
     });
   }
