@@ -282,5 +282,41 @@ TEST(Feet, StandingSwayMovesTheHipsLessThanTheNeck) {
   EXPECT_GT(HipSwayShare(off), 0.9f) << "without the hold they follow the neck (the test's contrast)";
 }
 
+// The knee bends towards the foot's direction: in a straight squat each knee comes forward
+// of the hip-ankle line and stays in the foot's plane (no sideways splay by default).
+std::array<glm::vec3, 2> KneeOffsetsInASquat(const BodySolverConfig& cfg) {
+  BodySolver solver(cfg);
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  for (int f = 0; f < 180; ++f) {  // 1 s standing, 1 s sinking 0.3 m
+    const float t = static_cast<float>(f) / 90.0f;
+    const float drop = t < 1.0f ? 0.0f : 0.3f * std::min(t - 1.0f, 1.0f);
+    EXPECT_TRUE(solver.Run(Frame(f, {0.0f, b.head_joint_height_m - drop, 0.0f}, b), out));
+  }
+  std::array<glm::vec3, 2> offsets{};
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::size_t o = s * 4;
+    const glm::vec3 hip = out.joints_world[index(Bone::leftUpperLeg) + o].position_m;
+    const glm::vec3 knee = out.joints_world[index(Bone::leftLowerLeg) + o].position_m;
+    const glm::vec3 ankle = out.joints_world[index(Bone::leftFoot) + o].position_m;
+    const glm::vec3 axis = glm::normalize(ankle - hip);
+    offsets[s] = (knee - hip) - axis * glm::dot(knee - hip, axis);  // off the hip-ankle line
+  }
+  return offsets;
+}
+
+TEST(Feet, KneeBendsAlongTheFoot) {
+  const auto off = KneeOffsetsInASquat(MarkerConfig());
+  BodySolverConfig splay = MarkerConfig();
+  splay.knee_out_share = 0.15f;  // the old default
+  const auto off_splay = KneeOffsetsInASquat(splay);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const float outward = s == 0 ? -1.0f : 1.0f;
+    EXPECT_LT(off[s].z, -0.05f) << "side " << s << ": the knee comes forward (-z) in a squat";
+    EXPECT_LT(std::fabs(off[s].x), 0.01f) << "side " << s << ": and does not splay sideways";
+    EXPECT_GT(outward * off_splay[s].x, 0.01f) << "side " << s << ": an outward pole splays it (the contrast)";
+  }
+}
+
 }  // namespace
 }  // namespace proprio::ik

@@ -320,7 +320,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
     leg.target_m = so.ankle_m[s];
     leg.upper_m = b.thigh_m;
     leg.lower_m = b.shin_m;
-    leg.pole = foot_fwd + 0.15f * side * right;
+    leg.pole = foot_fwd + cfg_.knee_out_share * side * right;
     leg.fallback_pole = fwd;
     leg.min_flex_rad = 0.0f;
     leg.max_flex_rad = 2.6f;

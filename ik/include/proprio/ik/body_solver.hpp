@@ -45,6 +45,10 @@ struct BodySolverConfig {
   float walk_upright_hi_mps = 0.8f;
   float walk_upright_max_drop = 0.2f;  // share of the trunk length (0 = off); gait bob is ~0.1
   float posture_bias_smoothing_s = 0.3f;  // easing of the posture state's effect on the pelvis
+  // Sideways part of the knee's pole (share of the foot's direction, + = outward): 0 puts the
+  // knee in the plane of the foot. Mocap knees splay less than the 0.15 used before (crouch:
+  // 2 cm outward of the hip-ankle line on average, ours 6); 0 is equal or better on every clip.
+  float knee_out_share = 0.0f;
   // A standing body's hips stay nearer where it has been standing while the upper body sways:
   // they move this share of the way from under the neck to the neck's slow average (over
   // stance_memory_s), at most stance_hold_max_m (x stature / 1.75 m) away. Fades out from lo
