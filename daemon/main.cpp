@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
   std::string config_path, check_config_path, replay, record, record_format = "joints-csv", shm_name;
   double rate_hz = 0, seconds = 0, speed = 1.0;
   std::uint64_t seed = 0;
-  bool deterministic = false, left_index = false;
-  double fake_controller_rate = 0, solver_window = 0.5;
+  bool deterministic = false, left_index = false, fake_controller_batched = false;
+  double fake_controller_rate = 0, solver_window = 1.0;
   float height_m = 1.75f;
   app.add_option("--config,-c", config_path, "TOML configuration file");
   app.add_option("--check-config", check_config_path, "Check a configuration file and exit (0 ok, 2 errors)");
@@ -71,10 +71,13 @@ int main(int argc, char** argv) {
   app.add_option("--fake-controller-rate", fake_controller_rate,
                  "IMU rate of the fake Index controllers in Hz (default: the captured 249 Hz; 1000 with "
                  "--left-index gives 3 devices x 1 kHz)");
+  app.add_flag("--fake-controller-batched", fake_controller_batched,
+               "The fake Index controllers send a report every 2-3 samples, as the captured 1 kHz Index HMD "
+               "does (default: one report per sample)");
   app.add_option("--rate", rate_hz, "Solver and publish rate in Hz (default 500)");
   app.add_option("--solver-window", solver_window,
                  "Fraction of a period before its due time in which new device data publishes at once "
-                 "(0 strictly periodic .. 1; default 0.5)")->check(CLI::Range(0.0, 1.0));
+                 "(0 strictly periodic .. 1; default 1)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--shm", shm_name, "Shared-memory segment name (default proprio)");
   app.add_option("--seconds", seconds, "Stop after this many seconds");
   app.add_option("--state-dir", state_dir, "Where gyro biases are kept (default from the config file)");
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
   options.realtime = config.solver.realtime;
   options.realtime_priority = config.solver.realtime_priority;
   options.fake_controller_rate_hz = fake_controller_rate;
+  options.fake_controller_batched = fake_controller_batched;
   options.solver_window = solver_window;
   options.scenario = !fake_scenario.empty() ? fake_scenario
                      : !config.fake.scenario.empty() ? config.fake.scenario

@@ -5,7 +5,9 @@
 //   - CPU share of one core from /proc/<pid>/stat (utime + stime over wall time),
 //   - resident memory (VmRSS, VmHWM) from /proc/<pid>/status,
 // for the event-driven solver (default) and, as the baseline in the same run, the strictly
-// periodic one (--solver-window 0). Prints every repeat and the medians.
+// periodic one (--solver-window 0); the event-driven one also with the controllers sending a
+// report every 2-3 samples, as the captured 1 kHz Index HMD does (--fake-controller-batched),
+// instead of one per sample. Prints every repeat and the medians.
 //
 //   proprio_bench_daemon [--seconds 20] [--repeats 3] [--warmup 3] [--propriod PATH]
 #include <signal.h>
@@ -64,18 +66,25 @@ double status_kib(pid_t pid, const char* key) {
   return 0;
 }
 
-Sample run_once(const std::string& propriod, double seconds, double warmup, double window, int index) {
+// One configuration of the load: the solver's window and the controllers' report cadence.
+struct Config {
+  const char* name;
+  double window;  // 0: the strictly periodic baseline
+  bool batched;   // controllers send every 2-3 samples (as the 1 kHz HMD) instead of every sample
+};
+
+Sample run_once(const std::string& propriod, double seconds, double warmup, const Config& config, int index) {
   Sample s;
   const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(index);
   const std::string shm = "proprio-bench-" + tag;
   const std::string socket = "/tmp/proprio-bench-" + tag + ".sock";
-  const std::string window_arg = std::to_string(window);
+  const std::string window_arg = std::to_string(config.window);
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::freopen("/dev/null", "w", stderr);
     ::execl(propriod.c_str(), propriod.c_str(), "--fake=demo", "--left-index", "--fake-controller-rate", "1000",
             "--shm", shm.c_str(), "--control-socket", socket.c_str(), "--solver-window", window_arg.c_str(),
-            static_cast<char*>(nullptr));
+            config.batched ? "--fake-controller-batched" : static_cast<char*>(nullptr), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
@@ -131,25 +140,39 @@ int main(int argc, char** argv) {
   }
   std::printf("propriod, 3 fake devices x 1 kHz, %.0f s per run after %.0f s warm-up, %d repeats\n", seconds, warmup,
               repeats);
-  std::printf("%-22s %9s %9s %7s %9s %9s %8s\n", "solver", "p50 us", "p99 us", "CPU %", "RSS KiB", "HWM KiB", "rate Hz");
-  int index = 0;
-  for (const double window : {0.5, 0.0}) {
+  std::printf("%-24s %9s %9s %7s %9s %9s %8s\n", "solver, controller reports", "p50 us", "p99 us", "CPU %", "RSS KiB", "HWM KiB", "rate Hz");
+  // The configurations take turns within each repeat, so a change in the machine's load
+  // falls on all of them alike; the figures are medians over the repeats.
+  const std::vector<Config> configs{{"window 1.0, 1/sample", 1.0, false},
+                                    {"window 1.0, batched", 1.0, true},
+                                    {"window 0.5, 1/sample", 0.5, false},
+                                    {"window 0.5, batched", 0.5, true},
+                                    {"periodic, 1/sample", 0.0, false}};
+  struct Series {
     std::vector<double> p50, p99, cpu, rss, hwm, rate;
-    const char* name = window > 0 ? "event-driven (0.5)" : "periodic (baseline)";
-    for (int r = 0; r < repeats; ++r) {
-      const Sample s = run_once(propriod, seconds, warmup, window, index++);
+  };
+  std::vector<Series> series(configs.size());
+  int index = 0;
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+      const Sample s = run_once(propriod, seconds, warmup, configs[c], index++);
       if (!s.ok) continue;
-      std::printf("%-22s %9.1f %9.1f %7.2f %9.0f %9.0f %8.1f\n", name, s.p50_us, s.p99_us, s.cpu_pct, s.rss_kib,
-                  s.hwm_kib, s.rate_hz);
-      p50.push_back(s.p50_us);
-      p99.push_back(s.p99_us);
-      cpu.push_back(s.cpu_pct);
-      rss.push_back(s.rss_kib);
-      hwm.push_back(s.hwm_kib);
-      rate.push_back(s.rate_hz);
+      std::printf("%-24s %9.1f %9.1f %7.2f %9.0f %9.0f %8.1f\n", configs[c].name, s.p50_us, s.p99_us, s.cpu_pct,
+                  s.rss_kib, s.hwm_kib, s.rate_hz);
+      std::fflush(stdout);
+      Series& v = series[c];
+      v.p50.push_back(s.p50_us);
+      v.p99.push_back(s.p99_us);
+      v.cpu.push_back(s.cpu_pct);
+      v.rss.push_back(s.rss_kib);
+      v.hwm.push_back(s.hwm_kib);
+      v.rate.push_back(s.rate_hz);
     }
-    std::printf("%-22s %9.1f %9.1f %7.2f %9.0f %9.0f %8.1f   <- median of %zu\n", name, median(p50), median(p99),
-                median(cpu), median(rss), median(hwm), median(rate), p50.size());
+  }
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    const Series& v = series[c];
+    std::printf("%-24s %9.1f %9.1f %7.2f %9.0f %9.0f %8.1f   <- median of %zu\n", configs[c].name, median(v.p50),
+                median(v.p99), median(v.cpu), median(v.rss), median(v.hwm), median(v.rate), v.p50.size());
   }
   return 0;
 }

@@ -190,7 +190,8 @@ struct Runtime::Impl {
   }
 
   // One solver tick at host time t_ns: newest device states -> body -> shm (+ recording).
-  void solve_and_publish(std::int64_t t_ns, std::int64_t publish_ns) {
+  // False when there was nothing to publish (no head yet): only the heartbeat moved.
+  bool solve_and_publish(std::int64_t t_ns, std::int64_t publish_ns) {
     ik::BodyInput in;
     std::int64_t newest = 0;
     std::int64_t source_frame = -1;
@@ -227,7 +228,7 @@ struct Runtime::Impl {
     in.right_input = controller_input(state(2));
     if (!solver.Validate(in)) {
       writer->heartbeat(publish_ns);  // alive, but nothing to publish until the head appears
-      return;
+      return false;
     }
     solver.Run(in, body);
     if (commands) commands->after_solve(solver, body, t_ns);  // calibration news, recording
@@ -283,6 +284,7 @@ struct Runtime::Impl {
     st.frames_on_due = frames_on_due.load(std::memory_order_relaxed);
     st.rate_hz = rate_hz.load(std::memory_order_relaxed);
     status.store(st);
+    return true;
   }
 
   void record_row(std::int64_t clip_frame, double time_s) {
@@ -367,6 +369,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
     rig_options.speed = options.deterministic ? 0.0 : options.speed;
     rig_options.left_psmove = options.left_psmove;
     rig_options.controller_rate_hz = options.fake_controller_rate_hz;
+    rig_options.controller_batched = options.fake_controller_batched;
     m.rig = std::make_unique<fake::FakeRig>(std::move(motion), rig_options);
   }
 
@@ -608,9 +611,12 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
           ? INT64_MAX
           : start_ns + static_cast<std::int64_t>(static_cast<double>(m.rig->motion().duration_ns()) / speed) +
                 500 * kNsPerMs;
-  // One frame per period on a fixed grid; inside the second half of each period the first
-  // doorbell ring (a device stored a new state) publishes at once, else the due time does.
+  // One frame per period on a fixed grid; inside the window before each due time (by default
+  // the whole period) the first doorbell ring (a device stored a new state) publishes at once,
+  // else the due time does.
   SolverSchedule schedule(start_ns, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
+  constexpr std::int64_t kIdleTickNs = 50 * kNsPerMs;
+  bool idle = false;
   while (!stop.load(std::memory_order_relaxed) && schedule.due_ns() < motion_end_ns) {
     if (const std::int64_t p = m.pending_period_ns.exchange(0); p > 0 && p != period_ns) {
       // SIGHUP with a new [solver] rate_hz: a new grid from now on; the ring stays.
@@ -622,17 +628,27 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
     }
     if (schedule.due_ns() - start_ns > limit_ns) break;
     bool rung = false;
-    if (schedule.window_open_ns() >= schedule.due_ns()) {
+    if (idle) {
+      // Nothing to solve (no head): tick at 20 Hz, twice the heartbeat the ring promises
+      // (>= 10 Hz), or at once when a device rings, instead of waking 500 times a second.
+      m.doorbell.arm(0);
+      rung = m.doorbell.wait(m.doorbell.seq(), monotonic_now_ns() + kIdleTickNs);
+    } else if (schedule.window_open_ns() >= schedule.due_ns()) {
       sleep_until_ns(schedule.due_ns());  // --solver-window 0: strictly periodic
     } else {
       // Readers ring only from the window's opening on, so one wake-up per frame.
       m.doorbell.arm(schedule.window_open_ns());
       rung = m.doorbell.wait(m.doorbell.seq(), schedule.due_ns());
     }
-    (rung ? m.frames_on_doorbell : m.frames_on_due).fetch_add(1, std::memory_order_relaxed);
     const std::int64_t t = monotonic_now_ns();
-    m.solve_and_publish(t, t);
-    schedule.advance(t);
+    const bool was_idle = idle;
+    idle = !m.solve_and_publish(t, t);
+    if (!idle) (rung ? m.frames_on_doorbell : m.frames_on_due).fetch_add(1, std::memory_order_relaxed);
+    if (was_idle) {
+      schedule = SolverSchedule(t, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
+    } else {
+      schedule.advance(t);
+    }
     if (m.clip) {
       const std::int64_t sf = m.frame.source_frame == UINT64_MAX ? -1 : static_cast<std::int64_t>(m.frame.source_frame);
       if (sf >= 0) m.record_row(sf, static_cast<double>(sf) / m.clip->fps());

@@ -58,6 +58,9 @@ struct DeviceHub::Reader {
   std::atomic<std::uint64_t> offered{0};
   std::atomic<std::uint64_t> held{0};
   std::atomic<bool> ended{false};
+  // Rung after every new offer and by stop(): an idle reader sleeps on it instead of polling
+  // (three idle readers polling every 5 ms were 600 wake-ups a second with no device at all).
+  Doorbell offer_bell;
   // Written by the hotplug thread only while offered == 0 and held == 0.
   drivers::DeviceSession* offer_session = nullptr;
   int offer_slot = -1;
@@ -146,6 +149,7 @@ void DeviceHub::start(std::string& warning) {
 void DeviceHub::stop() {
   if (stop_.exchange(true)) return;
   wake();
+  for (auto& r : readers_) r->offer_bell.ring();
   if (hotplug_thread_.joinable()) hotplug_thread_.join();
   for (auto& r : readers_) {
     if (r->thread.joinable()) r->thread.join();
@@ -265,7 +269,13 @@ void DeviceHub::reader_loop(Reader& r) {
     const std::uint64_t offer = r.offered.load(std::memory_order_seq_cst);
     if (offer == 0 || offer == r.ended_offer) {
       r.held.store(0, std::memory_order_seq_cst);
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      // Nothing to read: sleep until sync() offers a session or stop() rings. The bell is
+      // read before the re-check, so an offer made after the re-check still ends the wait.
+      const std::uint32_t seen = r.offer_bell.seq();
+      const std::uint64_t again = r.offered.load(std::memory_order_seq_cst);
+      if ((again == 0 || again == r.ended_offer) && !stop_.load(std::memory_order_seq_cst)) {
+        r.offer_bell.wait(seen, monotonic_now_ns() + 1'000'000'000);
+      }
       continue;
     }
     r.held.store(offer, std::memory_order_seq_cst);
@@ -437,6 +447,7 @@ void DeviceHub::sync(std::int64_t now_ns) {
     r.offer_bias.reset();
     if (options_.biases != nullptr) r.offer_bias = options_.biases->find(slot->identity.serial);
     r.offered.store(++next_offer_, std::memory_order_seq_cst);
+    r.offer_bell.ring();
     if (new_device) {
       {
         std::lock_guard lock(mutex_);

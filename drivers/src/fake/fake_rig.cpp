@@ -86,7 +86,7 @@ std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
       stream.ticks_per_sample = options_.controller_rate_hz > 0.0
                                     ? static_cast<std::uint32_t>(48.0e6 / options_.controller_rate_hz + 0.5)
                                     : 192'773u;
-      stream.samples_per_report = {1, 1, 1, 1};
+      if (!options_.controller_batched) stream.samples_per_report = {1, 1, 1, 1};  // else the HMD's 2, 3, 2, 3
     }
     source = std::make_unique<IndexReportSource>(*motion_, part(role), d->model, stream, so);
   }

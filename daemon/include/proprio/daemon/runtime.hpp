@@ -38,11 +38,14 @@ struct RuntimeOptions {
   bool left_psmove = true;        // left hand as PS Move ZCM1 (else a second Index controller)
   float user_height_m = 1.75f;     // also sizes the neck/arm models of untracked devices
   double fake_controller_rate_hz = 0.0;  // Index controllers' IMU rate (0: captured ~249 Hz)
+  bool fake_controller_batched = false;  // a report every 2-3 samples, as the 1 kHz HMD (else 1 per sample)
 
   double rate_hz = 500.0;         // solver/publish rate
   // Fraction of each period, before its due time, in which fresh device data publishes at
-  // once (0: strictly periodic; 1: any time after the previous due time).
-  double solver_window = 0.5;
+  // once (0: strictly periodic; 1: any time after the previous due time). 1 by measurement
+  // (proprio_bench_daemon, docs/performance.md): lower latency and CPU than 0.5, and with
+  // devices that report every 2-3 ms a half-period window is often empty (p99 ~2 ms).
+  double solver_window = 1.0;
   double run_seconds = 0.0;       // stop after this long (0: until stopped)
   ShmWriterOptions shm{};
 

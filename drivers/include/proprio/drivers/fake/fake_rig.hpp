@@ -26,6 +26,10 @@ struct FakeRigOptions {
   // IMU rate of the fake Index controllers, one report per sample; 0: the captured ~249 Hz.
   // 1000 makes a 3 x 1 kHz rig (with left_psmove = false) for the daemon's benchmark and soak.
   double controller_rate_hz = 0.0;
+  // false: the Index controllers send one report per sample (the wired 249 Hz capture; at
+  // 1 kHz the heaviest load, 1000 reads/s per controller). true: a report every 2-3 samples,
+  // as the captured 1 kHz Index HMD does with the same 3-slot 0x20 report.
+  bool controller_batched = false;
   bool stale_first_report = true;
   EarthField field{};
   TrackingNoise tracking{};
