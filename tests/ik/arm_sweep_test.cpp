@@ -38,7 +38,7 @@ TEST(ArmSweep, ClavicleMovesForForwardReachesNotForAHangingArm) {
   in.body = &body;
   const float reach = body.upper_arm_m + body.forearm_m;
   const glm::vec3 rest{body.shoulder_half_width_m,
-                       body.neck_height_m - body.shoulder_drop_m, 0.0f};
+                       body.neck_height_m - body.shoulder_drop_m, body.shoulder_back_m};  // +z = back
   ArmOutput out;
   for (float share : {0.8f, 0.9f, 1.0f, 1.1f}) {
     in.wrist_target_m = rest - glm::vec3(0.0f, share * reach, 0.0f);

@@ -30,7 +30,7 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
   const glm::vec3 back = torso * glm::vec3(0.0f, 0.0f, 1.0f);
   const float upper_h = b.neck_height_m - b.shoulder_drop_m - b.upper_chest_height_m;
   out.clavicle_m = in.upper_chest_m + out_dir * b.clavicle_half_width_m;
-  glm::vec3 shoulder = in.upper_chest_m + out_dir * b.shoulder_half_width_m + up * upper_h;
+  glm::vec3 shoulder = in.upper_chest_m + out_dir * b.shoulder_half_width_m + up * upper_h + back * b.shoulder_back_m;
   const float reach = b.upper_arm_m + b.forearm_m;
   glm::vec3 target = in.hand_valid ? in.wrist_target_m : shoulder - up * reach;
 

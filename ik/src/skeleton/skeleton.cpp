@@ -18,6 +18,9 @@ constexpr float kAnkle = 0.04f;
 constexpr float kFoot = 0.085f;
 constexpr float kShoulderDrop = 0.028f;  // both rig families put the upper-arm root at ~0.92 of the head joint height
 constexpr float kShoulderHalfWidth = 0.0925f;
+// Both rig families put the upper-arm roots 2-3 cm behind where a spine-centred model does
+// (signed error over the 13 clips; elbows follow): a population prior, not a rig fit.
+constexpr float kShoulderBack = 0.02f;
 constexpr float kClavicleHalfWidth = 0.02f;
 constexpr float kUpperArm = 0.155f;  // mocap wrist joints sit above the D&C wrist crease
 constexpr float kForearm = 0.142f;
@@ -51,6 +54,7 @@ BodyDimensions MakeBodyDimensions(float height_m, float wrist_span_m) noexcept {
   b.shin_m = 0.5f * leg;
   b.shoulder_drop_m = kShoulderDrop * H;
   b.shoulder_half_width_m = kShoulderHalfWidth * H;
+  b.shoulder_back_m = kShoulderBack * H;
   b.clavicle_half_width_m = kClavicleHalfWidth * H;
   b.upper_arm_m = kUpperArm * H;
   b.forearm_m = kForearm * H;

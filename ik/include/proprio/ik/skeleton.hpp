@@ -27,6 +27,7 @@ struct BodyDimensions {
   float foot_length_m = 0.15f;       // ankle -> ball of the foot, forward
   float shoulder_drop_m = 0.07f;     // neck -> upper-arm root, downwards
   float shoulder_half_width_m = 0.17f;
+  float shoulder_back_m = 0.035f;    // upper-arm root behind the spine's line (torso frame)
   float clavicle_half_width_m = 0.04f;  // upper chest -> shoulder (clavicle) bone, lateral
   float upper_arm_m = 0.30f;
   float forearm_m = 0.24f;
