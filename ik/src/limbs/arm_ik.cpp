@@ -55,7 +55,9 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
   const glm::vec3 torso_pole = SafeNormalize(Perp(-up + 0.5f * out_dir + 0.3f * back, axis), -up);
   glm::vec3 pole = torso_pole;
   if (in.hand_valid) {
-    const glm::vec3 elbow_hint = target + in.forearm_dir * b.forearm_m;
+    // The hand's forearm, then a little further back: the mocap elbows sit 1-3 cm behind
+    // where the forearm direction alone puts them, on both rig families.
+    const glm::vec3 elbow_hint = target + (in.forearm_dir + p_.elbow_back_share * back) * b.forearm_m;
     const glm::vec3 hand_pole = SafeNormalize(Perp(elbow_hint - shoulder, axis), torso_pole);
     pole = p_.hand_pole_weight * hand_pole + (1.0f - p_.hand_pole_weight) * torso_pole;
   }

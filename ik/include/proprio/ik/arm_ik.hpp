@@ -13,6 +13,7 @@ namespace proprio::ik {
 
 struct ArmParams {
   float hand_pole_weight = 0.8f;   // trust in the hand's forearm direction
+  float elbow_back_share = 0.2f;   // the hand's elbow hint moves back by this x forearm (torso frame)
   float reach_start = 0.85f;       // clavicle starts to follow beyond this share of reach
   float max_clavicle_rad = 0.35f;  // at full reach
   float min_elbow_flex_rad = 0.0f;
