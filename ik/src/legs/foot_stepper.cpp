@@ -23,7 +23,9 @@ glm::vec3 FootStepper::Spot(int foot, const StepperInput& in) const noexcept {
   const float side = foot == 0 ? -1.0f : 1.0f;
   const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
   const glm::vec3 fwd{-std::sin(in.heading_rad), 0.0f, -std::cos(in.heading_rad)};
-  glm::vec3 spot = Flat(in.balance_m) + right * (side * p_.stance_half_width_m * in.scale) -
+  // A walker's feet land closer to the line of travel than a stander's (step width).
+  const float half_width_m = bob_timed_ ? p_.walk_half_width_m : p_.stance_half_width_m;
+  glm::vec3 spot = Flat(in.balance_m) + right * (side * half_width_m * in.scale) -
                    fwd * (p_.ankle_behind_m * in.scale) +
                    Flat(velocity_mps_) * (bob_timed_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * step_period_s_)
                                                      : p_.lead_time_s);

@@ -14,6 +14,7 @@ enum class GaitState : std::uint8_t { idle = 0, step = 1, walk = 2 };
 
 struct StepperParams {
   float stance_half_width_m = 0.10f;  // lateral ankle offset from the pelvis line
+  float walk_half_width_m = 0.06f;    // ... while the head bob times a walk (mocap walkers: 2-6 cm narrower)
   float ankle_behind_m = 0.05f;       // ankle joints sit behind the balance point
   float step_threshold_m = 0.14f;     // foot this far from its spot -> step
   float walk_threshold_m = 0.05f;     // smaller threshold while walking (keep the rhythm)
