@@ -1,8 +1,11 @@
 // `proprio solve`: runs the body solver over a bvh_eval sparse CSV, causally (frame t
 // sees nothing after t), and writes the 17-joint CSV that `bvh_eval.py score` reads.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -13,11 +16,56 @@
 
 namespace {
 
+// The solver's tunable parameters by name, so a sensitivity sweep (docs/body.md) can be
+// rerun from the command line: `--param stepper.lift_m=0.09`.
+struct NamedParam {
+  const char* name;
+  float& (*field)(proprio::ik::BodySolverConfig&);
+};
+#define PROPRIO_PARAM(path) {#path, [](proprio::ik::BodySolverConfig& c) -> float& { return c.path; }}
+const NamedParam kParams[] = {
+    PROPRIO_PARAM(spine_bend_limit_rad), PROPRIO_PARAM(chest_twist_share), PROPRIO_PARAM(travel_smoothing_s),
+    PROPRIO_PARAM(upright_cos_lo), PROPRIO_PARAM(upright_cos_hi), PROPRIO_PARAM(walk_upright_lo_mps),
+    PROPRIO_PARAM(walk_upright_hi_mps), PROPRIO_PARAM(walk_upright_max_drop), PROPRIO_PARAM(posture_bias_smoothing_s),
+    PROPRIO_PARAM(knee_out_share), PROPRIO_PARAM(stance_hold_share), PROPRIO_PARAM(stance_memory_s),
+    PROPRIO_PARAM(stance_hold_max_m), PROPRIO_PARAM(stance_hold_lo_mps), PROPRIO_PARAM(stance_hold_hi_mps),
+    PROPRIO_PARAM(heading.turn_threshold_rad), PROPRIO_PARAM(heading.turn_rate_radps), PROPRIO_PARAM(heading.hand_weight),
+    PROPRIO_PARAM(heading.gaze_share), PROPRIO_PARAM(heading.anchor_time_s), PROPRIO_PARAM(heading.output_smoothing_s),
+    PROPRIO_PARAM(pelvis.crouch_back_shift), PROPRIO_PARAM(pelvis.lean_back_shift), PROPRIO_PARAM(pelvis.classifier_weight),
+    PROPRIO_PARAM(pelvis.hip_tilt_share), PROPRIO_PARAM(arm.hand_pole_weight), PROPRIO_PARAM(arm.elbow_back_share),
+    PROPRIO_PARAM(arm.reach_start), PROPRIO_PARAM(arm.max_clavicle_rad), PROPRIO_PARAM(stepper.stance_half_width_m),
+    PROPRIO_PARAM(stepper.walk_half_width_m), PROPRIO_PARAM(stepper.ankle_behind_m), PROPRIO_PARAM(stepper.step_threshold_m),
+    PROPRIO_PARAM(stepper.walk_threshold_m), PROPRIO_PARAM(stepper.support_radius_m), PROPRIO_PARAM(stepper.turn_threshold_rad),
+    PROPRIO_PARAM(stepper.swing_time_s), PROPRIO_PARAM(stepper.lift_m), PROPRIO_PARAM(stepper.max_heel_lift_m),
+    PROPRIO_PARAM(stepper.walk_speed_mps), PROPRIO_PARAM(stepper.lead_time_s), PROPRIO_PARAM(stepper.bob_min_dip_m),
+    PROPRIO_PARAM(stepper.swing_share_of_period), PROPRIO_PARAM(stepper.walk_lead_share_of_period),
+    PROPRIO_PARAM(stepper.walk_max_heel_lift_m), PROPRIO_PARAM(stepper.bob_land_phase), PROPRIO_PARAM(stepper.bob_land_s),
+    PROPRIO_PARAM(stepper.bob_lift_window_s),
+};
+#undef PROPRIO_PARAM
+
+bool SetParam(proprio::ik::BodySolverConfig& cfg, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) return false;
+  const std::string name = assignment.substr(0, eq);
+  char* end = nullptr;
+  const float value = std::strtof(assignment.c_str() + eq + 1, &end);
+  if (end == assignment.c_str() + eq + 1 || *end != '\0' || !std::isfinite(value)) return false;
+  for (const NamedParam& p : kParams) {
+    if (name == p.name) {
+      p.field(cfg) = value;
+      return true;
+    }
+  }
+  return false;
+}
+
 int RunSolve(int argc, char** argv) {
   CLI::App app{"Solve a full body from head + hand poses (bvh_eval sparse CSV -> joint CSV)", "solve"};
   std::string in_path, out_path, mode = "improved", profile_path;
   float height_m = 0.0f, span_m = 0.0f;
   bool naive = false;
+  std::vector<std::string> params;
   app.add_option("--in", in_path, "CLIP.sparse.csv from `bvh_eval.py export`")->required();
   app.add_option("--out", out_path, "JOINTS.csv to write (17 joints, metres, state)")->required();
   app.add_option("--posture-mode", mode, "paper-exact | paper-sensible | improved")
@@ -25,6 +73,7 @@ int RunSolve(int argc, char** argv) {
   app.add_option("--profile", profile_path, "body profile file: loaded if present, saved after");
   app.add_option("--height", height_m, "manual stature in m (overrides the measured one)");
   app.add_option("--arm-span", span_m, "manual wrist-to-wrist span in m (overrides)");
+  app.add_option("--param", params, "NAME=VALUE: set one solver parameter (e.g. stepper.lift_m=0.09), repeatable");
   app.add_flag("--naive", naive, "use the naive reference placement instead of the solver");
   try {
     app.parse(argc, argv);
@@ -44,6 +93,14 @@ int RunSolve(int argc, char** argv) {
   cfg.posture_mode = mode == "paper-exact"      ? proprio::ik::PostureMode::paper_exact
                      : mode == "paper-sensible" ? proprio::ik::PostureMode::paper_sensible
                                                 : proprio::ik::PostureMode::improved;
+  for (const std::string& p : params) {
+    if (!SetParam(cfg, p)) {
+      std::fprintf(stderr, "proprio solve: bad --param '%s' (NAME=VALUE, NAME one of:", p.c_str());
+      for (const NamedParam& n : kParams) std::fprintf(stderr, " %s", n.name);
+      std::fprintf(stderr, ")\n");
+      return 2;
+    }
+  }
   if (!profile_path.empty()) {
     char err[256] = {0};
     proprio::ik::BodyProfile loaded;
