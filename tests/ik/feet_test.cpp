@@ -2,6 +2,7 @@
 // never go through the floor, and walking steps the feet along with the body.
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -174,6 +175,43 @@ TEST(Feet, WalkingStepsFollowTheHeadBob) {
   EXPECT_GE(alternations, lifts - 2) << "the feet alternate";
   EXPECT_GT(min_land_ahead_m, 0.05f) << "a walking foot lands ahead of the pelvis";
   for (int s = 0; s < 2; ++s) EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
+}
+
+// Walking has no flight phase. A walker whose head does not bob (so the distance and reach
+// rules time the steps): when the planted foot goes out of the leg's reach while the other
+// swings past half-way, the swing lands first (where it is: it only drops) and then the
+// planted one lifts. This held only for bob-timed walks before, so a turning walk (mocap
+// walk-turn-left) had both feet in the air in a quarter of its frames.
+TEST(Feet, WalkWithoutHeadBobNeverLiftsBothFeet) {
+  FootStepper stepper;
+  StepperInput in;
+  StepperOutput out;
+  constexpr float kSpeed = 1.0f;
+  in.leg_length_m = 0.85f;
+  int swinging = -1;
+  bool checked = false;
+  for (int f = 0; f < 360 && !checked; ++f) {  // 1 s still, then walking at 1 m/s
+    const float tw = static_cast<float>(f) / 90.0f - 1.0f;
+    in.t_ns = 1'000'000'000 + f * kFrameNs;
+    in.balance_m = {0.0f, 0.0f, tw > 0.0f ? -kSpeed * tw : 0.0f};
+    in.velocity_mps = {0.0f, 0.0f, tw > 0.0f ? -kSpeed : 0.0f};
+    for (std::size_t s = 0; s < 2; ++s) in.hip_m[s] = in.balance_m + glm::vec3(s == 0 ? -0.09f : 0.09f, 0.80f, 0.0f);
+    if (swinging >= 0 && stepper.feet()[static_cast<std::size_t>(swinging)].phase > 0.6f) {
+      // The planted leg's hip jumps out of its reach (0.9 m ahead of its ankle).
+      const std::size_t planted = 1 - static_cast<std::size_t>(swinging);
+      in.hip_m[planted] = stepper.feet()[planted].ankle_m + glm::vec3(0.0f, 0.80f, -0.9f);
+      ASSERT_TRUE(stepper.Run(in, out));
+      ASSERT_EQ(out.gait, GaitState::walk);
+      EXPECT_TRUE(out.planted[static_cast<std::size_t>(swinging)]) << "the late swing lands first";
+      EXPECT_FALSE(out.planted[planted]) << "then the out-of-reach foot lifts";
+      EXPECT_NEAR(out.ankle_m[static_cast<std::size_t>(swinging)].y, in.ankle_height_m, 1e-6f) << "on the floor";
+      checked = true;
+      break;
+    }
+    ASSERT_TRUE(stepper.Run(in, out));
+    if (swinging < 0 && tw > 0.5f && out.planted[0] != out.planted[1]) swinging = out.planted[0] ? 1 : 0;
+  }
+  EXPECT_TRUE(checked) << "the walk never had a swing past half-way";
 }
 
 // A walker's head bobs a few cm each step; that comes from the legs, not from bending, so

@@ -153,12 +153,14 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         foot.ankle_m.y = y;
       } else {
         // Never both feet in the air while walking: a swing past half-way lands where it is
-        // (it only drops, it never slides) so the trailing foot can go.
+        // (it only drops, it never slides) so the trailing foot can go. Every walk, not only
+        // a bob-timed one: a turn or a walker without a head bob had long stretches with
+        // both feet off the floor (walk-turn-left: 25 % of its frames).
         auto& other = feet_[1 - f];
         const float other_xz = glm::length(Flat(in.hip_m[1 - f] - other.ankle_m));
         const float other_dy = in.hip_m[1 - f].y - in.ankle_height_m;
         const bool other_reachable = other_xz * other_xz + other_dy * other_dy < 0.97f * in.leg_length_m * in.leg_length_m;
-        if (bob_timed && !other.planted && other.phase > 0.5f && other_reachable) {
+        if (walking && !other.planted && other.phase > 0.5f && other_reachable) {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
         }
