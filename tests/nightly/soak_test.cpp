@@ -51,7 +51,9 @@ TEST(Soak, ThreeDevicesAt1kHzRunWithoutMemoryGrowthOrGaps) {
   const std::string log = dir.file("propriod.log");
   const pid_t pid = proprio::test::spawn_propriod({"--fake=demo", "--left-index", "--fake-controller-rate", "1000",
                                                    "--shm", shm, "--control-socket", socket}, log);
-  proprio_shm_reader* r = proprio::test::open_ring(shm, 20.0, false);
+  // Wait for a first frame: a ring just created is still STARTING, which a liveness check
+  // would rightly count as a stall (it did, once, in a 10-minute run).
+  proprio_shm_reader* r = proprio::test::open_ring(shm, 20.0, true);
   ASSERT_NE(r, nullptr) << "propriod never created its ring";
   EXPECT_EQ(proprio::test::publish_rate_hz(r), 500u);
   const std::uint64_t generation = proprio_shm_generation(r);
@@ -88,7 +90,11 @@ TEST(Soak, ThreeDevicesAt1kHzRunWithoutMemoryGrowthOrGaps) {
     const std::int64_t now = now_ns();
     if (now >= next_check) {
       next_check = now + 1'000'000'000;
-      if (proprio_shm_check_writer(r, now, 5'000'000'000) != PROPRIO_SHM_OK) ++stale;
+      if (proprio_shm_check_writer(r, now, 5'000'000'000) != PROPRIO_SHM_OK) {
+        ++stale;
+        std::fprintf(stderr, "soak: stale check at %.1f s: %s\n", static_cast<double>(now - t0) * 1e-9,
+                     proprio_shm_last_error(r));
+      }
       if (rss_warm < 0 && now >= warm_end) rss_warm = status_kib(pid, "VmRSS:");
     }
   }
