@@ -614,14 +614,17 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
   // One frame per period on a fixed grid; inside the window before each due time (by default
   // the whole period) the first doorbell ring (a device stored a new state) publishes at once,
   // else the due time does.
-  SolverSchedule schedule(start_ns, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
+  const auto grid_from = [&m](std::int64_t t_ns, std::int64_t p_ns) {
+    return SolverSchedule(t_ns, p_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(p_ns)));
+  };
+  SolverSchedule schedule = grid_from(start_ns, period_ns);
   constexpr std::int64_t kIdleTickNs = 50 * kNsPerMs;
   bool idle = false;
   while (!stop.load(std::memory_order_relaxed) && schedule.due_ns() < motion_end_ns) {
     if (const std::int64_t p = m.pending_period_ns.exchange(0); p > 0 && p != period_ns) {
       // SIGHUP with a new [solver] rate_hz: a new grid from now on; the ring stays.
       period_ns = p;
-      schedule = SolverSchedule(monotonic_now_ns(), p, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(p)));
+      schedule = grid_from(monotonic_now_ns(), p);
       m.rate_hz.store(1e9 / static_cast<double>(p));
       m.writer->set_publish_rate(static_cast<std::uint32_t>(std::lround(1e9 / static_cast<double>(p))));
       std::fprintf(stderr, "propriod: solver rate now %.0f Hz\n", 1e9 / static_cast<double>(p));
@@ -645,7 +648,7 @@ int Runtime::run(const std::atomic<bool>& stop, const RuntimeHooks& hooks) {
     idle = !m.solve_and_publish(t, t);
     if (!idle) (rung ? m.frames_on_doorbell : m.frames_on_due).fetch_add(1, std::memory_order_relaxed);
     if (was_idle) {
-      schedule = SolverSchedule(t, period_ns, static_cast<std::int64_t>(m.options.solver_window * static_cast<double>(period_ns)));
+      schedule = grid_from(t, period_ns);  // no burst of catch-up frames after an idle spell
     } else {
       schedule.advance(t);
     }
