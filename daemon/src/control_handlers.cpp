@@ -47,28 +47,28 @@ json profile_json(const CommandReply& r) {
               {"calibrations", r.profile.generation}};
 }
 
-// A positive length in metres from an optional request field; false with `error` when it is bad.
-bool length_field(const json& request, const char* key, float& out, std::string& error) {
+// A finite number in [lo, hi] from an optional request field: true and `out` set when present
+// and valid, true and `out` untouched when absent, false with `error` = `hint` when bad.
+template <typename T>
+bool ranged_field(const json& request, const char* key, double lo, double hi, const char* hint, T& out,
+                  std::string& error) {
   if (!request.contains(key)) return true;
   const json& v = request[key];
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.5 || v.get<double>() > 2.6) {
-    error = std::string("'") + key + "' must be a length in metres between 0.5 and 2.6, e.g. 1.75";
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
+    error = std::string("'") + key + "' must be " + hint;
     return false;
   }
-  out = v.get<float>();
+  out = v.get<T>();
   return true;
+}
+
+bool length_field(const json& request, const char* key, float& out, std::string& error) {
+  return ranged_field(request, key, 0.5, 2.6, "a length in metres between 0.5 and 2.6, e.g. 1.75", out, error);
 }
 
 bool seconds_field(const json& request, const char* key, double fallback, double& out, std::string& error) {
   out = fallback;
-  if (!request.contains(key)) return true;
-  const json& v = request[key];
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0 || v.get<double>() > 86400.0) {
-    error = std::string("'") + key + "' must be a number of seconds between 0 and 86400";
-    return false;
-  }
-  out = v.get<double>();
-  return true;
+  return ranged_field(request, key, 0.0, 86400.0, "a number of seconds between 0 and 86400", out, error);
 }
 
 }  // namespace
