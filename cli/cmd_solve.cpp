@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "command.hpp"
 #include "proprio/ik/body_solver.hpp"
+#include "proprio/ik/io/joint_csv.hpp"
 #include "proprio/ik/io/sparse_csv.hpp"
 #include "proprio/ik/naive_placement.hpp"
 
@@ -60,12 +62,41 @@ bool SetParam(proprio::ik::BodySolverConfig& cfg, const std::string& assignment)
   return false;
 }
 
+// `--oracle WHAT`: which of the solver's estimates the ground truth replaces (analysis only).
+bool AddOracle(proprio::ik::BodyOracle& oracle, const std::string& what) {
+  if (what == "pelvis") {
+    oracle.pelvis_xz = oracle.pelvis_y = true;
+  } else if (what == "pelvis-xz") {
+    oracle.pelvis_xz = true;
+  } else if (what == "ankles") {
+    oracle.ankles_xz = oracle.ankles_y = true;
+  } else if (what == "ankles-xz") {
+    oracle.ankles_xz = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The oracle's values for one frame; false when the ground truth lacks the frame or a joint.
+bool OracleFrame(const std::map<int, proprio::ik::io::JointFrame>& truth, int frame, proprio::ik::BodyOracle& oracle) {
+  const auto it = truth.find(frame);
+  if (it == truth.end()) return false;
+  const auto& j = it->second.joint_m;
+  const auto pelvis = j.find("pelvis"), left = j.find("l_ankle"), right = j.find("r_ankle");
+  if (pelvis == j.end() || left == j.end() || right == j.end()) return false;
+  oracle.pelvis_m = pelvis->second;
+  oracle.ankle_m = {left->second, right->second};
+  return true;
+}
+
 int RunSolve(int argc, char** argv) {
   CLI::App app{"Solve a full body from head + hand poses (bvh_eval sparse CSV -> joint CSV)", "solve"};
   std::string in_path, out_path, mode = "improved", profile_path;
   float height_m = 0.0f, span_m = 0.0f;
   bool naive = false;
-  std::vector<std::string> params;
+  std::vector<std::string> params, oracles;
+  std::string oracle_path;
   app.add_option("--in", in_path, "CLIP.sparse.csv from `bvh_eval.py export`")->required();
   app.add_option("--out", out_path, "JOINTS.csv to write (17 joints, metres, state)")->required();
   app.add_option("--posture-mode", mode, "paper-exact | paper-sensible | improved")
@@ -75,6 +106,8 @@ int RunSolve(int argc, char** argv) {
   app.add_option("--arm-span", span_m, "manual wrist-to-wrist span in m (overrides)");
   app.add_option("--param", params, "NAME=VALUE: set one solver parameter (e.g. stepper.lift_m=0.09), repeatable");
   app.add_flag("--naive", naive, "use the naive reference placement instead of the solver");
+  app.add_option("--oracle-gt", oracle_path, "analysis only: CLIP.gt.csv whose values --oracle hands the solver");
+  app.add_option("--oracle", oracles, "analysis only: pelvis | pelvis-xz | ankles | ankles-xz, taken from --oracle-gt (repeatable)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -112,6 +145,23 @@ int RunSolve(int argc, char** argv) {
   if (height_m > 0.0f) profile.manual_height_m = height_m;
   if (span_m > 0.0f) profile.manual_wrist_span_m = span_m;
 
+  proprio::ik::BodyOracle oracle;
+  for (const std::string& w : oracles) {
+    if (!AddOracle(oracle, w)) {
+      std::fprintf(stderr, "proprio solve: bad --oracle '%s' (one of: pelvis pelvis-xz ankles ankles-xz)\n", w.c_str());
+      return 2;
+    }
+  }
+  std::map<int, proprio::ik::io::JointFrame> truth;
+  if (oracles.empty() != oracle_path.empty()) {
+    std::fprintf(stderr, "proprio solve: --oracle and --oracle-gt go together\n");
+    return 2;
+  }
+  if (!oracle_path.empty() && !proprio::ik::io::ReadJointCsv(oracle_path, truth, error)) {
+    std::fprintf(stderr, "proprio solve: %s\n", error.c_str());
+    return 1;
+  }
+
   auto solver = std::make_unique<proprio::ik::BodySolver>(cfg);
   solver->SetProfile(profile, clip.input.front().t_ns);
   const proprio::ik::BodyDimensions body = solver->dimensions();
@@ -124,6 +174,7 @@ int RunSolve(int argc, char** argv) {
   std::fprintf(out, "# format=bvh_eval joints v1\n# solver=%s\n# posture_mode=%s\n# fps=%s\n",
                naive ? "naive_placement" : "proprio BodySolver", mode.c_str(),
                clip.meta.count("fps") ? clip.meta.at("fps").c_str() : "60");
+  for (const std::string& w : oracles) std::fprintf(out, "# oracle=%s (ground truth, analysis only)\n", w.c_str());
   proprio::ik::io::WriteJointHeader(out);
   proprio::ik::BodyOutput result;
   std::uint32_t generation = solver->profile().generation;
@@ -134,6 +185,8 @@ int RunSolve(int argc, char** argv) {
       proprio::ik::NaivePlacementJob job{&clip.input[i], &body, cfg.head_joint_in_headset_m, &result};
       ok = job.Run();
     } else {
+      const bool with_oracle = !truth.empty() && OracleFrame(truth, clip.frame[i], oracle);
+      solver->SetOracle(with_oracle ? &oracle : nullptr);
       ok = solver->Run(clip.input[i], result);
     }
     if (!ok) {

@@ -219,6 +219,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   // Applied after the placement (not as its support point), so the bend direction there does
   // not flip as the sway crosses the average (that made the hips jitter).
   po.pelvis_m += (hips_xz - Flat(neck)) * upright;
+  if (oracle_ != nullptr) {
+    if (oracle_->pelvis_xz) po.pelvis_m = glm::vec3(oracle_->pelvis_m.x, po.pelvis_m.y, oracle_->pelvis_m.z);
+    if (oracle_->pelvis_y) po.pelvis_m.y = oracle_->pelvis_m.y;
+  }
 
   // 6. Spine: FABRIK hips -> neck with bend limits; the head is exact by construction.
   const std::array<float, 4> spine_len{b.spine_height_m - b.pelvis_height_m,
@@ -299,6 +303,12 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   si.leg_length_m = 0.999f * (b.thigh_m + b.shin_m);
   StepperOutput so;
   stepper_.Run(si, so);
+  if (oracle_ != nullptr) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      if (oracle_->ankles_xz) so.ankle_m[s] = glm::vec3(oracle_->ankle_m[s].x, so.ankle_m[s].y, oracle_->ankle_m[s].z);
+      if (oracle_->ankles_y) so.ankle_m[s].y = oracle_->ankle_m[s].y;
+    }
+  }
   std::array<glm::vec3, kBoneCount> p{};
   p[index(Bone::hips)] = pelvis;
   p[index(Bone::spine)] = spine_m_[1];

@@ -8,6 +8,7 @@
 
 #include "proprio/ik/arm_ik.hpp"
 #include "proprio/ik/body_io.hpp"
+#include "proprio/ik/body_oracle.hpp"
 #include "proprio/ik/foot_stepper.hpp"
 #include "proprio/ik/hand_offset.hpp"
 #include "proprio/ik/pelvis_heading.hpp"
@@ -84,6 +85,9 @@ class BodySolver {
   bool Run(const BodyInput& in, BodyOutput& out) noexcept;
   void Reset() noexcept;
   [[nodiscard]] const BodyDiagnostics& diagnostics() const noexcept { return diag_; }
+  // Analysis only (body_oracle.hpp): while set, Run() takes the oracle's values instead of its
+  // own estimates. Caller-owned; nullptr (the default) turns it off.
+  void SetOracle(const BodyOracle* oracle) noexcept { oracle_ = oracle; }
 
  private:
   void ApplyProfile(std::int64_t t_ns) noexcept;
@@ -112,6 +116,7 @@ class BodySolver {
   Locomotion locomotion_{};  // teleport arc and accumulated world offset (persists)
   int teleport_hand_ = 1;    // controller that aims (0 left, 1 right)
   BodyDiagnostics diag_{};
+  const BodyOracle* oracle_ = nullptr;
   bool has_last_ = false;
 };
 
