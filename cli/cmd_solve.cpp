@@ -64,7 +64,9 @@ bool SetParam(proprio::ik::BodySolverConfig& cfg, const std::string& assignment)
 
 // `--oracle WHAT`: which of the solver's estimates the ground truth replaces (analysis only).
 bool AddOracle(proprio::ik::BodyOracle& oracle, const std::string& what) {
-  if (what == "pelvis") {
+  if (what == "heading") {
+    oracle.heading = true;
+  } else if (what == "pelvis") {
     oracle.pelvis_xz = oracle.pelvis_y = true;
   } else if (what == "pelvis-xz") {
     oracle.pelvis_xz = true;
@@ -84,9 +86,13 @@ bool OracleFrame(const std::map<int, proprio::ik::io::JointFrame>& truth, int fr
   if (it == truth.end()) return false;
   const auto& j = it->second.joint_m;
   const auto pelvis = j.find("pelvis"), left = j.find("l_ankle"), right = j.find("r_ankle");
-  if (pelvis == j.end() || left == j.end() || right == j.end()) return false;
+  const auto l_hip = j.find("l_hip"), r_hip = j.find("r_hip");
+  if (pelvis == j.end() || left == j.end() || right == j.end() || l_hip == j.end() || r_hip == j.end()) return false;
   oracle.pelvis_m = pelvis->second;
   oracle.ankle_m = {left->second, right->second};
+  // The hips' heading: their left -> right line is the body's +X (0 = facing -Z, +Y yaw).
+  const glm::vec3 right_m = r_hip->second - l_hip->second;
+  oracle.heading_rad = std::atan2(-right_m.z, right_m.x);
   return true;
 }
 
@@ -107,7 +113,7 @@ int RunSolve(int argc, char** argv) {
   app.add_option("--param", params, "NAME=VALUE: set one solver parameter (e.g. stepper.lift_m=0.09), repeatable");
   app.add_flag("--naive", naive, "use the naive reference placement instead of the solver");
   app.add_option("--oracle-gt", oracle_path, "analysis only: CLIP.gt.csv whose values --oracle hands the solver");
-  app.add_option("--oracle", oracles, "analysis only: pelvis | pelvis-xz | ankles | ankles-xz, taken from --oracle-gt (repeatable)");
+  app.add_option("--oracle", oracles, "analysis only: heading | pelvis | pelvis-xz | ankles | ankles-xz, taken from --oracle-gt (repeatable)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,7 +154,7 @@ int RunSolve(int argc, char** argv) {
   proprio::ik::BodyOracle oracle;
   for (const std::string& w : oracles) {
     if (!AddOracle(oracle, w)) {
-      std::fprintf(stderr, "proprio solve: bad --oracle '%s' (one of: pelvis pelvis-xz ankles ankles-xz)\n", w.c_str());
+      std::fprintf(stderr, "proprio solve: bad --oracle '%s' (one of: heading pelvis pelvis-xz ankles ankles-xz)\n", w.c_str());
       return 2;
     }
   }

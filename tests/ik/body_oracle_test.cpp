@@ -1,5 +1,7 @@
 // The analysis oracle (body_oracle.hpp): what it is handed replaces the solver's own pelvis
 // or ankle estimate for that frame, only the parts asked for, and nothing else is touched.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "proprio/ik/body_solver.hpp"
@@ -77,6 +79,22 @@ TEST(Oracle, PelvisMovesTheHipsAndTheLegsFollow) {
   // The femur heads moved with it: the leg roots are not where they were.
   EXPECT_GT(glm::length(At(with, Bone::leftUpperLeg) - At(own, Bone::leftUpperLeg)), 0.02f);
   EXPECT_NEAR(glm::length(At(with, Bone::head) - At(own, Bone::head)), 0.0f, 1e-5f);
+}
+
+TEST(Oracle, HeadingTurnsTheHipsAtOnce) {
+  BodyOutput own;
+  BodySolver solver = StandingSolver(own, 90);
+  BodyOracle oracle;
+  oracle.heading = true;
+  oracle.heading_rad = 0.5f;  // the solver's own would need > 15 deg of evidence and time to turn
+  solver.SetOracle(&oracle);
+  BodyOutput with;
+  ASSERT_TRUE(solver.Run(StandingFrame(90, solver.dimensions().head_joint_height_m), with));
+  const glm::vec3 right = At(with, Bone::rightUpperLeg) - At(with, Bone::leftUpperLeg);
+  EXPECT_NEAR(std::atan2(-right.z, right.x), 0.5f, 1e-3f);
+  EXPECT_NEAR(solver.diagnostics().heading_rad, 0.5f, 1e-6f);
+  const glm::vec3 own_right = At(own, Bone::rightUpperLeg) - At(own, Bone::leftUpperLeg);
+  EXPECT_NEAR(std::atan2(-own_right.z, own_right.x), 0.0f, 1e-3f);
 }
 
 }  // namespace

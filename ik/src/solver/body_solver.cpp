@@ -117,7 +117,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   hi.travel_speed_mps = has_last_ ? glm::length(neck_velocity_mps_) : 0.0f;
   HeadingOutput ho;
   if (!heading_.Run(hi, ho)) ho.heading_rad = HeadingOf(q_head);
-  const float heading = ho.heading_rad;
+  const float heading = oracle_ != nullptr && oracle_->heading ? oracle_->heading_rad : ho.heading_rad;
   const glm::quat q_yaw = HeadingRotation(heading);
   const glm::vec3 fwd = q_yaw * glm::vec3(0.0f, 0.0f, -1.0f);
   const glm::vec3 right = q_yaw * glm::vec3(1.0f, 0.0f, 0.0f);
