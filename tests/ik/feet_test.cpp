@@ -214,6 +214,50 @@ TEST(Feet, WalkWithoutHeadBobNeverLiftsBothFeet) {
   EXPECT_TRUE(checked) << "the walk never had a swing past half-way";
 }
 
+// A walking swing leaves the floor already moving (the actor's toe-off comes before our lift)
+// and from the height its raised heel left at; the old smoothstep swing started at rest and
+// on the floor, so the first swing frame barely moved and dropped by the heel's lift.
+TEST(Feet, WalkingSwingLeavesMovingFromItsRaisedHeel) {
+  FootStepper stepper;
+  StepperInput in;
+  StepperOutput out;
+  constexpr float kSpeed = 1.0f;
+  in.leg_length_m = 0.85f;  // hips 0.95 m up: every planted heel is raised >= 2 cm
+  std::array<glm::vec3, 2> from{}, first{};
+  std::array<int, 2> frames_in_swing{-1, -1};
+  int checked = 0;
+  bool prev_planted[2] = {true, true};
+  for (int f = 0; f < 360; ++f) {  // 1 s still, then walking at 1 m/s towards -z
+    const float tw = static_cast<float>(f) / 90.0f - 1.0f;
+    in.t_ns = 1'000'000'000 + f * kFrameNs;
+    in.balance_m = {0.0f, 0.0f, tw > 0.0f ? -kSpeed * tw : 0.0f};
+    in.velocity_mps = {0.0f, 0.0f, tw > 0.0f ? -kSpeed : 0.0f};
+    for (std::size_t s = 0; s < 2; ++s) in.hip_m[s] = in.balance_m + glm::vec3(s == 0 ? -0.09f : 0.09f, 0.95f, 0.0f);
+    ASSERT_TRUE(stepper.Run(in, out));
+    for (std::size_t s = 0; s < 2; ++s) {
+      if (prev_planted[s] && !out.planted[s]) {  // the lift frame: still where it stood
+        from[s] = out.ankle_m[s];
+        frames_in_swing[s] = out.gait == GaitState::walk ? 0 : -1;
+      } else if (!out.planted[s] && frames_in_swing[s] >= 0 && ++frames_in_swing[s] == 1) {
+        first[s] = out.ankle_m[s];
+      } else if (out.planted[s] && !prev_planted[s] && frames_in_swing[s] >= 1) {
+        const float stride_m = glm::length(glm::vec2(out.ankle_m[s].x - from[s].x, out.ankle_m[s].z - from[s].z));
+        if (stride_m > 0.2f) {
+          const float moved_m = glm::length(glm::vec2(first[s].x - from[s].x, first[s].z - from[s].z));
+          EXPECT_GT(from[s].y, in.ankle_height_m + 0.015f) << "the heel was raised";
+          EXPECT_GT(first[s].y, from[s].y - 1e-3f) << "the swing does not drop off the raised heel";
+          // smoothstep: ~0.2 % of the stride in the first frame; launched: ~3 %.
+          EXPECT_GT(moved_m, 0.01f * stride_m) << "the foot leaves already moving";
+          ++checked;
+        }
+        frames_in_swing[s] = -1;
+      }
+      prev_planted[s] = out.planted[s];
+    }
+  }
+  EXPECT_GE(checked, 3) << "the walk had too few walking swings";
+}
+
 // A walker's head bobs a few cm each step; that comes from the legs, not from bending, so
 // the pelvis stays under the neck instead of dropping back over the lagging feet.
 float MaxPelvisLagWhileWalking(const BodySolverConfig& cfg) {

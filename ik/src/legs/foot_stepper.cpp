@@ -91,11 +91,12 @@ float FootStepper::BobSwing() const noexcept {
   return std::clamp(p_.swing_share_of_period * step_period_s_, 0.2f, 1.5f * p_.swing_time_s);
 }
 
-void FootStepper::Lift(int f, float swing_s) noexcept {
+void FootStepper::Lift(int f, float swing_s, bool walking) noexcept {
   auto& foot = feet_[static_cast<std::size_t>(f)];
   foot.planted = false;
   foot.phase = 0.0f;
   foot.swing_s = swing_s;
+  foot.walking = walking;
   foot.from_m = foot.ankle_m;
   foot.from_yaw_rad = foot.yaw_rad;
   last_swung_ = f;
@@ -128,9 +129,13 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     any_swing = true;
     foot.phase = std::min(1.0f, foot.phase + dt_s / std::max(foot.swing_s, 0.05f));
     const glm::vec3 to = Spot(f, in);
-    const float s = SmoothStep(foot.phase);
-    foot.ankle_m = foot.from_m + (to - foot.from_m) * s;
-    foot.ankle_m.y = in.ankle_height_m + p_.lift_m * in.scale * std::sin(3.14159265f * foot.phase);
+    const float ph = foot.phase;
+    const float s = SmoothStep(ph);
+    const float progress = foot.walking && ph < 0.5f ? s + p_.walk_swing_launch * (ph - s) : s;
+    foot.ankle_m = foot.from_m + (to - foot.from_m) * progress;
+    // The swing starts at the height the foot left from (a raised heel), not on the floor.
+    foot.ankle_m.y = foot.from_m.y + (in.ankle_height_m - foot.from_m.y) * s +
+                     p_.lift_m * in.scale * std::sin(3.14159265f * ph);
     foot.yaw_rad = foot.from_yaw_rad + WrapPi(in.heading_rad - foot.from_yaw_rad) * s;
     if (foot.phase >= 1.0f) {
       foot.planted = true;
@@ -164,7 +169,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
         }
-        Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s);
+        Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s, walking);
         any_swing = true;
       }
     }
@@ -199,7 +204,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
     const float sway_mps = glm::dot(velocity_mps_ - travel_slow_mps_, right);
     if (std::fabs(sway_mps) > p_.sway_min_mps * in.scale) pick = sway_mps > 0.0f ? 0 : 1;
-    Lift(pick, BobSwing());
+    Lift(pick, BobSwing(), walking);
     any_swing = true;
   }
 
@@ -227,7 +232,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       }
     }
     if (pick >= 0) {
-      Lift(pick, p_.swing_time_s);
+      Lift(pick, p_.swing_time_s, walking);
       any_swing = true;
     }
   }

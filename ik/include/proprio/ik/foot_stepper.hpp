@@ -22,6 +22,13 @@ struct StepperParams {
   float turn_threshold_rad = 0.9f;    // foot yaw this far from the heading -> step (~50 deg)
   float swing_time_s = 0.45f;
   float lift_m = 0.06f;               // ankle lift at mid-swing
+  // A walking swing leaves the floor already moving: over its first half the progress along
+  // the path is smoothstep(s) + launch x (s - smoothstep(s)) of the phase s, so it starts at
+  // `launch` x its mean speed (< 3 keeps it moving forward); from half-way on it is the
+  // smoothstep, where the no-flight rule may set it down, so no step decision changes. The
+  // head-minimum lift comes ~2 frames after the actor's toe-off, whose foot is already
+  // rolling forward: a smoothstep swing lagged it by 9-14 cm early on (walk_normal).
+  float walk_swing_launch = 2.5f;
   float max_heel_lift_m = 0.07f;      // a planted foot out of reach may raise its ankle this much
   float walk_speed_mps = 0.35f;       // balance-point speed above which the gait is `walk`
   float lead_time_s = 0.20f;          // place the swing foot where the body is going
@@ -56,6 +63,7 @@ struct FootState {
   float from_yaw_rad = 0.0f;
   float phase = 0.0f;       // 0..1
   float swing_s = 0.45f;    // duration of this swing
+  bool walking = false;     // lifted while walking (the launch profile)
 };
 
 struct StepperInput {
@@ -99,7 +107,7 @@ class FootStepper {
   void Initialise(const StepperInput& in) noexcept;
   // True on the frame after a head-height minimum (the bob's double support).
   bool DetectBobMinimum(const StepperInput& in) noexcept;
-  void Lift(int foot, float swing_s) noexcept;
+  void Lift(int foot, float swing_s, bool walking) noexcept;
   [[nodiscard]] float BobSwing() const noexcept;  // swing duration of a bob-timed step
 
   StepperParams p_;
