@@ -38,7 +38,7 @@ const NamedParam kParams[] = {
     PROPRIO_PARAM(arm.reach_start), PROPRIO_PARAM(arm.max_clavicle_rad), PROPRIO_PARAM(stepper.stance_half_width_m),
     PROPRIO_PARAM(stepper.walk_half_width_m), PROPRIO_PARAM(stepper.ankle_behind_m), PROPRIO_PARAM(stepper.step_threshold_m),
     PROPRIO_PARAM(stepper.walk_threshold_m), PROPRIO_PARAM(stepper.support_radius_m), PROPRIO_PARAM(stepper.turn_threshold_rad),
-    PROPRIO_PARAM(stepper.swing_time_s), PROPRIO_PARAM(stepper.lift_m), PROPRIO_PARAM(stepper.max_heel_lift_m),
+    PROPRIO_PARAM(stepper.swing_time_s), PROPRIO_PARAM(stepper.lift_m), PROPRIO_PARAM(stepper.walk_swing_launch), PROPRIO_PARAM(stepper.max_heel_lift_m),
     PROPRIO_PARAM(stepper.walk_speed_mps), PROPRIO_PARAM(stepper.lead_time_s), PROPRIO_PARAM(stepper.bob_min_dip_m),
     PROPRIO_PARAM(stepper.swing_share_of_period), PROPRIO_PARAM(stepper.walk_lead_share_of_period),
     PROPRIO_PARAM(stepper.walk_max_heel_lift_m), PROPRIO_PARAM(stepper.bob_land_phase), PROPRIO_PARAM(stepper.bob_land_s),
