@@ -158,8 +158,13 @@ TEST(HotplugE2E, UnpluggedControllerIsMarkedWithin100msAndReopenedWithin1s) {
   EXPECT_LT(t_marked - t_unplug, 100'000'000) << "marked after " << (t_marked - t_unplug) / 1000 << " us";
 
   // Degraded, not dropped: the lost hand comes from the arm model and the frame says so.
+  // Checked on a frame where the right controller's newest sample is fresh: on a loaded
+  // machine a frame can find it stale for a moment, and then it is rightly degraded too
+  // (a CI run saw that once); what must hold is that the unplug itself leaves it alone.
   proprio_shm_frame degraded{};
-  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) { return !connected(f, 1); }, 5.0, &degraded), 0);
+  ASSERT_GT(wait_for(d.reader, [](const proprio_shm_frame& f) {
+              return !connected(f, 1) && (f.devices[2].status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+            }, 5.0, &degraded), 0) << "no frame with the left hand unplugged and the right one tracked";
   EXPECT_TRUE(degraded.frame_flags & PROPRIO_SHM_FRAME_LEFT_DEGRADED);
   EXPECT_FALSE(degraded.frame_flags & PROPRIO_SHM_FRAME_RIGHT_DEGRADED);
   EXPECT_TRUE(degraded.devices[1].status & PROPRIO_SHM_DEV_POSITION_INFERRED);
