@@ -27,7 +27,7 @@ glm::vec3 FootStepper::Spot(int foot, const StepperInput& in) const noexcept {
   const float half_width_m = bob_timed_ ? p_.walk_half_width_m : p_.stance_half_width_m;
   glm::vec3 spot = Flat(in.balance_m) + right * (side * half_width_m * in.scale) -
                    fwd * (p_.ankle_behind_m * in.scale) +
-                   Flat(velocity_mps_) * (bob_timed_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * step_period_s_)
+                   Flat(velocity_mps_) * (bob_timed_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * clock_period_s_)
                                                      : p_.lead_time_s);
   spot.y = in.ankle_height_m;
   return spot;
@@ -51,7 +51,14 @@ void FootStepper::Initialise(const StepperInput& in) noexcept {
   head_samples_ = 0;
   last_min_t_ns_ = 0;
   step_period_s_ = 0.0f;
+  clock_period_s_ = 0.0f;
+  arm_samples_ = 0;
+  arm_last_sign_ = 0;
+  arm_last_t_ns_ = 0;
+  arm_period_s_ = 0.0f;
+  fast_walk_s_ = 0.0f;
   pending_lift_ = false;
+  pending_pick_ = -1;
   initialised_ = true;
 }
 
@@ -87,8 +94,46 @@ bool FootStepper::DetectBobMinimum(const StepperInput& in) noexcept {
   return minimum;
 }
 
+int FootStepper::DetectArmExtreme(const StepperInput& in, float dt_s) noexcept {
+  const float speed = glm::length(velocity_mps_);
+  if (!in.wrists_valid || speed < 0.1f * in.scale) {
+    arm_samples_ = 0;
+    arm_last_sign_ = 0;
+    return 0;
+  }
+  const float a = glm::dot(Flat(in.wrist_m[1] - in.wrist_m[0]), velocity_mps_ / speed);
+  arm_smooth_m_ = arm_samples_ == 0 ? a : arm_smooth_m_ + (dt_s / (p_.bob_smoothing_s + dt_s)) * (a - arm_smooth_m_);
+  const float h = arm_smooth_m_;
+  int sign = 0;
+  if (arm_samples_ >= 2) {
+    const float swing_m = p_.arm_min_swing_m * in.scale;
+    if (arm_last_sign_ != 1 && arm_prev_m_ > arm_prev2_m_ && arm_prev_m_ >= h && arm_prev_m_ - arm_lo_m_ > swing_m) sign = 1;
+    if (arm_last_sign_ != -1 && arm_prev_m_ < arm_prev2_m_ && arm_prev_m_ <= h && arm_hi_m_ - arm_prev_m_ > swing_m) sign = -1;
+  }
+  if (sign != 0) {
+    const float since_s = arm_last_t_ns_ > 0 ? static_cast<float>(in.t_ns - arm_last_t_ns_) * 1e-9f : 0.0f;
+    if (arm_last_t_ns_ > 0 && since_s < p_.min_step_period_s) {
+      sign = 0;  // too soon after the last extreme: noise
+    } else {
+      if (since_s > p_.min_step_period_s && since_s < p_.max_step_period_s) {
+        arm_period_s_ = arm_period_s_ > 0.0f ? 0.5f * (arm_period_s_ + since_s) : since_s;
+      }
+      arm_last_t_ns_ = in.t_ns;
+      arm_last_sign_ = sign;
+      arm_hi_m_ = arm_lo_m_ = arm_prev_m_;
+    }
+  }
+  if (arm_samples_ == 0) arm_hi_m_ = arm_lo_m_ = h;
+  arm_hi_m_ = std::max(arm_hi_m_, h);
+  arm_lo_m_ = std::min(arm_lo_m_, h);
+  arm_prev2_m_ = arm_samples_ > 0 ? arm_prev_m_ : h;
+  arm_prev_m_ = h;
+  arm_samples_ = std::min(arm_samples_ + 1, 2);
+  return sign;
+}
+
 float FootStepper::BobSwing() const noexcept {
-  return std::clamp(p_.swing_share_of_period * step_period_s_, 0.2f, 1.5f * p_.swing_time_s);
+  return std::clamp(p_.swing_share_of_period * clock_period_s_, 0.2f, 1.5f * p_.swing_time_s);
 }
 
 void FootStepper::Lift(int f, float swing_s, bool walking) noexcept {
@@ -108,17 +153,27 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
   const float dt_s = in.t_ns > last_t_ns_
                          ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
                          : 0.0f;
-  const bool bob_minimum = DetectBobMinimum(in);
+  bool bob_minimum = DetectBobMinimum(in);
   last_t_ns_ = in.t_ns;
   velocity_mps_ = Flat(in.velocity_mps);
   // The travel averaged over about a step: what is left of the velocity is the sway.
   travel_slow_mps_ += (dt_s / (p_.sway_average_s + dt_s)) * (velocity_mps_ - travel_slow_mps_);
   const float speed = glm::length(velocity_mps_);
   const bool walking = speed > p_.walk_speed_mps * in.scale;
+  fast_walk_s_ = speed > p_.arm_clock_speed_mps * in.scale ? fast_walk_s_ + dt_s : 0.0f;
+  const int arm_extreme = DetectArmExtreme(in, dt_s);
   // Walking with a measured bob: the head's minima time the steps.
-  const bool bob_timed = walking && step_period_s_ > 0.0f && last_min_t_ns_ > 0 &&
-                         static_cast<float>(in.t_ns - last_min_t_ns_) * 1e-9f < p_.bob_memory_s;
+  const bool head_timed = walking && step_period_s_ > 0.0f && last_min_t_ns_ > 0 &&
+                          static_cast<float>(in.t_ns - last_min_t_ns_) * 1e-9f < p_.bob_memory_s;
+  // Else, on a sustained fast walk, the arm swing's extremes do; until two extremes give
+  // a period, the standing swing's (swing_time_s / swing_share_of_period) stands in, so a
+  // walk already under way is timed from its first extreme.
+  const bool arm_timed = !head_timed && walking && fast_walk_s_ >= p_.arm_clock_hold_s && arm_last_t_ns_ > 0 &&
+                         static_cast<float>(in.t_ns - arm_last_t_ns_) * 1e-9f < p_.bob_memory_s;
+  const bool bob_timed = head_timed || arm_timed;
   bob_timed_ = bob_timed;
+  clock_period_s_ = head_timed ? step_period_s_ : arm_period_s_ > 0.0f ? arm_period_s_ : p_.swing_time_s / p_.swing_share_of_period;
+  bob_minimum = head_timed ? bob_minimum : arm_timed && arm_extreme != 0;
   const float max_heel_lift_m = bob_timed ? p_.walk_max_heel_lift_m : p_.max_heel_lift_m;
 
   // Advance a swinging foot; its landing spot keeps tracking where the body is going.
@@ -168,6 +223,11 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         if (walking && !other.planted && other.phase > 0.5f && other_reachable) {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
+        } else if (arm_timed && !other.planted && other.phase > p_.bob_land_phase) {
+          // The arm clock's swing, out of reach to set down, lands on its spot within
+          // arm_rush_s (it never slides), so both feet are off the floor only that long.
+          const float left = 1.0f - other.phase;
+          if (left * other.swing_s > p_.arm_rush_s) other.swing_s = p_.arm_rush_s / std::max(left, 1e-3f);
         }
         Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s, walking);
         any_swing = true;
@@ -183,6 +243,8 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
   if (bob_timed && bob_minimum) {
     pending_lift_ = true;
     pending_lift_t_ns_ = in.t_ns;
+    // The arm's extreme names the trailing foot: the side of the forward wrist.
+    pending_pick_ = head_timed ? -1 : (arm_extreme > 0 ? 1 : 0);
     for (auto& foot : feet_) {
       if (foot.planted || foot.phase < p_.bob_land_phase) continue;
       const float left = 1.0f - foot.phase;
@@ -204,6 +266,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
     const float sway_mps = glm::dot(velocity_mps_ - travel_slow_mps_, right);
     if (std::fabs(sway_mps) > p_.sway_min_mps * in.scale) pick = sway_mps > 0.0f ? 0 : 1;
+    if (pending_pick_ >= 0) pick = pending_pick_;
     Lift(pick, BobSwing(), walking);
     any_swing = true;
   }

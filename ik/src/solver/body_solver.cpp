@@ -296,6 +296,8 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   si.ankle_height_m = b.ankle_height_m;
   si.scale = scale;
   si.head_height_m = head.y;
+  si.wrist_m = wrist;
+  si.wrists_valid = hand_ok[0] && hand_ok[1];
   for (std::size_t s = 0; s < 2; ++s) {
     const float side = s == 0 ? -1.0f : 1.0f;
     si.hip_m[s] = pelvis + po.orientation * glm::vec3(side * b.hip_half_width_m, -b.hip_drop_m, 0.0f);

@@ -52,6 +52,18 @@ struct StepperParams {
   float bob_land_s = 0.06f;
   float bob_lift_window_s = 0.15f;
   float max_step_period_s = 1.0f;
+  // Gait phase from the arm swing, for a sustained walk without a head bob (cmu_007_01's
+  // head bobs +-3 mm): (right - left wrist) along the travel follows (left - right ankle)
+  // (r = 0.99-1.00 there), so each extreme of it is a double support whose trailing foot
+  // is on the side of the forward wrist. Only once the travel has stayed above
+  // `arm_clock_speed_mps` for `arm_clock_hold_s`: a standing user's brief arm-moving
+  // "walks" keep the distance rules. The swings then use the bob clock's rules.
+  float arm_clock_speed_mps = 1.25f;
+  float arm_clock_hold_s = 0.3f;
+  float arm_min_swing_m = 0.10f;  // an extreme counts this far past the last opposite one
+  // A clocked walker is fast (cmu_007_01: 1.4-1.9 m/s): when the stance foot runs out of
+  // reach while the swing cannot be set down, the swing lands within this long.
+  float arm_rush_s = 0.03f;
 };
 
 struct FootState {
@@ -81,6 +93,8 @@ struct StepperInput {
   float leg_length_m = 0.0f;     // 0 = no reach check
   float scale = 1.0f;            // body height / 1.75 m: thresholds scale with the body
   float head_height_m = 0.0f;    // tracked head height, for the gait phase (0 = unknown)
+  std::array<glm::vec3, 2> wrist_m{};  // tracked wrists (0 = left), for the arm-swing phase
+  bool wrists_valid = false;
 };
 
 struct StepperOutput {
@@ -107,6 +121,9 @@ class FootStepper {
   void Initialise(const StepperInput& in) noexcept;
   // True on the frame after a head-height minimum (the bob's double support).
   bool DetectBobMinimum(const StepperInput& in) noexcept;
+  // +1 / -1 on the frame after an extreme of (right - left wrist) along the travel (+1: the
+  // right wrist forward, so the right foot trails), else 0.
+  int DetectArmExtreme(const StepperInput& in, float dt_s) noexcept;
   void Lift(int foot, float swing_s, bool walking) noexcept;
   [[nodiscard]] float BobSwing() const noexcept;  // swing duration of a bob-timed step
 
@@ -122,9 +139,18 @@ class FootStepper {
   int head_samples_ = 0;
   std::int64_t last_min_t_ns_ = 0;
   float step_period_s_ = 0.0f;  // 0 = not measured yet
-  bool bob_timed_ = false;      // this frame's walk is timed by the head bob
+  bool bob_timed_ = false;      // this frame's walk is timed by the head bob (or the arm swing)
+  float clock_period_s_ = 0.0f; // step period of the clock timing this frame's walk
+  // Arm-swing tracking (gait phase without a head bob).
+  float arm_smooth_m_ = 0.0f, arm_prev_m_ = 0.0f, arm_prev2_m_ = 0.0f, arm_hi_m_ = 0.0f, arm_lo_m_ = 0.0f;
+  int arm_samples_ = 0;
+  int arm_last_sign_ = 0;
+  std::int64_t arm_last_t_ns_ = 0;
+  float arm_period_s_ = 0.0f;
+  float fast_walk_s_ = 0.0f;    // how long the travel has been above arm_clock_speed_mps
   bool pending_lift_ = false;           // a head minimum's lift waits for double support
   std::int64_t pending_lift_t_ns_ = 0;  // ... since this minimum
+  int pending_pick_ = -1;               // ... of this foot (-1: the sway or the trailing one)
 };
 
 }  // namespace proprio::ik
