@@ -214,6 +214,57 @@ TEST(Feet, WalkWithoutHeadBobNeverLiftsBothFeet) {
   EXPECT_TRUE(checked) << "the walk never had a swing past half-way";
 }
 
+// A fast walker whose head does not bob (mocap cmu_007_01, +-3 mm) is stepped in the phase of
+// the arm swing: (right - left wrist) along the travel follows (left - right foot). The same
+// walk with the arm swing shifted by half a cycle must swap the feet's phase too; before,
+// the steps ignored the arms, so at most one of the two walks could match its arms.
+float ArmFootCorrelation(float arm_phase_rad, const StepperParams& params = {}) {
+  FootStepper stepper(params);
+  StepperInput in;
+  StepperOutput out;
+  constexpr float kSpeed = 1.6f, kStepPeriod = 0.55f;
+  in.leg_length_m = 0.85f;
+  in.wrists_valid = true;
+  FootTrack track[2];
+  double sa = 0, sf = 0, saa = 0, sff = 0, saf = 0;
+  int n = 0;
+  for (int f = 0; f < 450; ++f) {  // 5 s at 90 Hz, walking towards -z from the start
+    const float t = static_cast<float>(f) / 90.0f;
+    in.t_ns = 1'000'000'000 + f * kFrameNs;
+    in.balance_m = {0.0f, 0.0f, -kSpeed * t};
+    in.velocity_mps = {0.0f, 0.0f, -kSpeed};
+    for (std::size_t s = 0; s < 2; ++s) in.hip_m[s] = in.balance_m + glm::vec3(s == 0 ? -0.09f : 0.09f, 0.80f, 0.0f);
+    // Right wrist forward (towards -z) by `arm` while the left one is back by as much.
+    const float arm = 0.2f * std::sin(3.14159265f * t / kStepPeriod + arm_phase_rad);
+    in.wrist_m[0] = in.balance_m + glm::vec3(-0.2f, 0.9f, arm);
+    in.wrist_m[1] = in.balance_m + glm::vec3(0.2f, 0.9f, -arm);
+    if (!stepper.Run(in, out)) return -2.0f;
+    for (std::size_t s = 0; s < 2; ++s) track[s].Update(out.planted[s], out.ankle_m[s]);
+    if (t < 1.5f) continue;  // let the clock settle
+    const double a = 2.0 * arm;                                        // (right - left wrist) along -z
+    const double sep = -(out.ankle_m[0].z - out.ankle_m[1].z);         // (left - right foot) along -z
+    sa += a; sf += sep; saa += a * a; sff += sep * sep; saf += a * sep; ++n;
+  }
+  EXPECT_LT(std::max(track[0].max_slide_m, track[1].max_slide_m), 1e-4f) << "planted feet never slide";
+  EXPECT_GE(track[0].steps + track[1].steps, 7) << "the walker steps (one step per 0.55 s)";
+  const double cov = saf / n - (sa / n) * (sf / n);
+  return static_cast<float>(cov / std::sqrt((saa / n - sa * sa / n / n) * (sff / n - sf * sf / n / n)));
+}
+
+TEST(Feet, FastWalkWithoutHeadBobStepsInThePhaseOfTheArmSwing) {
+  const float r0 = ArmFootCorrelation(0.0f);
+  const float r1 = ArmFootCorrelation(3.14159265f);
+  std::printf("arm-foot correlation: %.2f, arms shifted by half a cycle: %.2f\n", static_cast<double>(r0), static_cast<double>(r1));
+  EXPECT_GT(r0, 0.5f);
+  EXPECT_GT(r1, 0.5f) << "the feet follow the arms, not a fixed rhythm";
+  StepperParams no_arm_clock;  // the old stepping: the distance and reach rules alone
+  no_arm_clock.arm_clock_speed_mps = 100.0f;
+  const float old0 = ArmFootCorrelation(0.0f, no_arm_clock);
+  const float old1 = ArmFootCorrelation(3.14159265f, no_arm_clock);
+  std::printf("without the arm clock: %.2f / %.2f\n", static_cast<double>(old0), static_cast<double>(old1));
+  EXPECT_LT(std::min(old0, old1), 0.5f) << "the test must tell the arm clock from a lucky rhythm";
+}
+
 // A walking swing leaves the floor already moving (the actor's toe-off comes before our lift)
 // and from the height its raised heel left at; the old smoothstep swing started at rest and
 // on the floor, so the first swing frame barely moved and dropped by the heel's lift.
