@@ -223,11 +223,11 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         if (walking && !other.planted && other.phase > 0.5f && other_reachable) {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
-        } else if (arm_timed && !other.planted && other.phase > p_.bob_land_phase) {
-          // The arm clock's swing, out of reach to set down, lands on its spot within
-          // arm_rush_s (it never slides), so both feet are off the floor only that long.
+        } else if (bob_timed && !other.planted && other.phase > p_.bob_land_phase) {
+          // A clocked swing that cannot be set down where it is (out of reach) lands on its
+          // spot within clock_rush_s (it never slides), so both feet are up only that long.
           const float left = 1.0f - other.phase;
-          if (left * other.swing_s > p_.arm_rush_s) other.swing_s = p_.arm_rush_s / std::max(left, 1e-3f);
+          if (left * other.swing_s > p_.clock_rush_s) other.swing_s = p_.clock_rush_s / std::max(left, 1e-3f);
         }
         Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s, walking);
         any_swing = true;

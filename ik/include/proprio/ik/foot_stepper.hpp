@@ -57,13 +57,15 @@ struct StepperParams {
   // (r = 0.99-1.00 there), so each extreme of it is a double support whose trailing foot
   // is on the side of the forward wrist. Only once the travel has stayed above
   // `arm_clock_speed_mps` for `arm_clock_hold_s`: a standing user's brief arm-moving
-  // "walks" keep the distance rules. The swings then use the bob clock's rules.
-  float arm_clock_speed_mps = 1.25f;
-  float arm_clock_hold_s = 0.3f;
+  // "walks" (0.38-0.40 m/s for a moment) keep the distance rules. The swings then follow
+  // the bob clock's rules. It also times a walk's first steps, before the head bob has
+  // given a period; until two arm extremes give one, swing_time_s / swing_share_of_period.
+  float arm_clock_speed_mps = 0.6f;
+  float arm_clock_hold_s = 0.2f;
   float arm_min_swing_m = 0.10f;  // an extreme counts this far past the last opposite one
-  // A clocked walker is fast (cmu_007_01: 1.4-1.9 m/s): when the stance foot runs out of
-  // reach while the swing cannot be set down, the swing lands within this long.
-  float arm_rush_s = 0.03f;
+  // A clocked walk (head or arm): when the stance foot runs out of reach while the swing
+  // cannot be set down where it is, the swing lands on its spot within this long.
+  float clock_rush_s = 0.03f;
 };
 
 struct FootState {
