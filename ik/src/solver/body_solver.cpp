@@ -297,7 +297,8 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   si.scale = scale;
   si.head_height_m = head.y;
   si.wrist_m = wrist;
-  si.wrists_valid = hand_ok[0] && hand_ok[1];
+  // The arm swing is a gait cue only from tracked hands, not from the arm model's.
+  si.wrists_valid = hand_ok[0] && hand_ok[1] && !in.left_hand.position_inferred && !in.right_hand.position_inferred;
   for (std::size_t s = 0; s < 2; ++s) {
     const float side = s == 0 ? -1.0f : 1.0f;
     si.hip_m[s] = pelvis + po.orientation * glm::vec3(side * b.hip_half_width_m, -b.hip_drop_m, 0.0f);
