@@ -24,10 +24,10 @@ glm::vec3 FootStepper::Spot(int foot, const StepperInput& in) const noexcept {
   const glm::vec3 right{std::cos(in.heading_rad), 0.0f, -std::sin(in.heading_rad)};
   const glm::vec3 fwd{-std::sin(in.heading_rad), 0.0f, -std::cos(in.heading_rad)};
   // A walker's feet land closer to the line of travel than a stander's (step width).
-  const float half_width_m = bob_timed_ ? p_.walk_half_width_m : p_.stance_half_width_m;
+  const float half_width_m = clocked_ ? p_.walk_half_width_m : p_.stance_half_width_m;
   glm::vec3 spot = Flat(in.balance_m) + right * (side * half_width_m * in.scale) -
                    fwd * (p_.ankle_behind_m * in.scale) +
-                   Flat(velocity_mps_) * (bob_timed_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * clock_period_s_)
+                   Flat(velocity_mps_) * (clocked_ ? std::max(p_.lead_time_s, p_.walk_lead_share_of_period * clock_period_s_)
                                                      : p_.lead_time_s);
   spot.y = in.ankle_height_m;
   return spot;
@@ -132,7 +132,7 @@ int FootStepper::DetectArmExtreme(const StepperInput& in, float dt_s) noexcept {
   return sign;
 }
 
-float FootStepper::BobSwing() const noexcept {
+float FootStepper::ClockedSwing() const noexcept {
   return std::clamp(p_.swing_share_of_period * clock_period_s_, 0.2f, 1.5f * p_.swing_time_s);
 }
 
@@ -153,7 +153,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
   const float dt_s = in.t_ns > last_t_ns_
                          ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
                          : 0.0f;
-  bool bob_minimum = DetectBobMinimum(in);
+  const bool head_minimum = DetectBobMinimum(in);
   last_t_ns_ = in.t_ns;
   velocity_mps_ = Flat(in.velocity_mps);
   // The travel averaged over about a step: what is left of the velocity is the sway.
@@ -170,11 +170,12 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
   // walk already under way is timed from its first extreme.
   const bool arm_timed = !head_timed && walking && fast_walk_s_ >= p_.arm_clock_hold_s && arm_last_t_ns_ > 0 &&
                          static_cast<float>(in.t_ns - arm_last_t_ns_) * 1e-9f < p_.bob_memory_s;
-  const bool bob_timed = head_timed || arm_timed;
-  bob_timed_ = bob_timed;
+  const bool clocked = head_timed || arm_timed;
+  clocked_ = clocked;
   clock_period_s_ = head_timed ? step_period_s_ : arm_period_s_ > 0.0f ? arm_period_s_ : p_.swing_time_s / p_.swing_share_of_period;
-  bob_minimum = head_timed ? bob_minimum : arm_timed && arm_extreme != 0;
-  const float max_heel_lift_m = bob_timed ? p_.walk_max_heel_lift_m : p_.max_heel_lift_m;
+  // The clock's tick: a double support (a head minimum, or an extreme of the arm swing).
+  const bool double_support = head_timed ? head_minimum : arm_timed && arm_extreme != 0;
+  const float max_heel_lift_m = clocked ? p_.walk_max_heel_lift_m : p_.max_heel_lift_m;
 
   // Advance a swinging foot; its landing spot keeps tracking where the body is going.
   bool any_swing = false;
@@ -223,24 +224,24 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         if (walking && !other.planted && other.phase > 0.5f && other_reachable) {
           other.planted = true;
           other.ankle_m.y = in.ankle_height_m;
-        } else if (bob_timed && !other.planted && other.phase > p_.bob_land_phase) {
+        } else if (clocked && !other.planted && other.phase > p_.bob_land_phase) {
           // A clocked swing that cannot be set down where it is (out of reach) lands on its
           // spot within clock_rush_s (it never slides), so both feet are up only that long.
           const float left = 1.0f - other.phase;
           if (left * other.swing_s > p_.clock_rush_s) other.swing_s = p_.clock_rush_s / std::max(left, 1e-3f);
         }
-        Lift(static_cast<int>(f), bob_timed ? BobSwing() : p_.swing_time_s, walking);
+        Lift(static_cast<int>(f), clocked ? ClockedSwing() : p_.swing_time_s, walking);
         any_swing = true;
       }
     }
   }
 
-  // Bob-timed walking: each head minimum is double support. A swing still under way (past
+  // A clocked walk: each tick (head minimum or arm extreme) is double support. A swing still under way (past
   // bob_land_phase) is the leading foot arriving late: it finishes within bob_land_s (it
   // still lands on its spot, so it never slides). The trailing planted foot (furthest
   // behind along the travel) then swings, for a share of the measured step period, as soon
   // as both feet are down, within bob_lift_window_s of the minimum.
-  if (bob_timed && bob_minimum) {
+  if (clocked && double_support) {
     pending_lift_ = true;
     pending_lift_t_ns_ = in.t_ns;
     // The arm's extreme names the trailing foot: the side of the forward wrist.
@@ -251,7 +252,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       if (left * foot.swing_s > p_.bob_land_s) foot.swing_s = p_.bob_land_s / std::max(left, 1e-3f);
     }
   }
-  const bool lift_due = bob_timed && pending_lift_ &&
+  const bool lift_due = clocked && pending_lift_ &&
                         static_cast<float>(in.t_ns - pending_lift_t_ns_) * 1e-9f <= p_.bob_lift_window_s;
   if (!lift_due) pending_lift_ = false;
   // Only from double support: never both feet in the air.
@@ -267,7 +268,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     const float sway_mps = glm::dot(velocity_mps_ - travel_slow_mps_, right);
     if (std::fabs(sway_mps) > p_.sway_min_mps * in.scale) pick = sway_mps > 0.0f ? 0 : 1;
     if (pending_pick_ >= 0) pick = pending_pick_;
-    Lift(pick, BobSwing(), walking);
+    Lift(pick, ClockedSwing(), walking);
     any_swing = true;
   }
 
@@ -284,7 +285,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
       const auto& foot = feet_[static_cast<std::size_t>(f)];
       const float off = glm::length(Flat(foot.ankle_m - Spot(f, in)));
       const float turn = std::fabs(WrapPi(in.heading_rad - foot.yaw_rad));
-      const bool want = bob_timed ? turn > p_.turn_threshold_rad
+      const bool want = clocked ? turn > p_.turn_threshold_rad
                                   : (off > threshold || turn > p_.turn_threshold_rad || outside_support);
       // While walking the feet alternate; otherwise the worse one goes.
       const float score = off / threshold + turn / p_.turn_threshold_rad +

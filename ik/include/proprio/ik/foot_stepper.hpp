@@ -41,8 +41,8 @@ struct StepperParams {
   float bob_smoothing_s = 0.04f;      // low-pass of the head height before looking for minima
   float bob_memory_s = 1.0f;          // bob timing holds this long after the last minimum
   float swing_share_of_period = 0.8f;
-  float walk_lead_share_of_period = 0.5f;  // bob-timed walk: land this x period ahead (x speed)
-  float walk_max_heel_lift_m = 0.10f;      // bob-timed walk: the trailing heel rises this much
+  float walk_lead_share_of_period = 0.5f;  // clocked walk: land this x period ahead (x speed)
+  float walk_max_heel_lift_m = 0.10f;      // clocked walk: the trailing heel rises this much
   float sway_min_mps = 0.04f;  // lateral sway speed that tells which foot lifts (else the trailing one)
   float sway_average_s = 0.5f;  // the sway is the velocity minus its average over this long
   float min_step_period_s = 0.3f;     // minima closer than this are noise, not steps
@@ -127,7 +127,7 @@ class FootStepper {
   // right wrist forward, so the right foot trails), else 0.
   int DetectArmExtreme(const StepperInput& in, float dt_s) noexcept;
   void Lift(int foot, float swing_s, bool walking) noexcept;
-  [[nodiscard]] float BobSwing() const noexcept;  // swing duration of a bob-timed step
+  [[nodiscard]] float ClockedSwing() const noexcept;  // swing duration of a clocked (head or arm) step
 
   StepperParams p_;
   std::array<FootState, 2> feet_{};
@@ -141,7 +141,7 @@ class FootStepper {
   int head_samples_ = 0;
   std::int64_t last_min_t_ns_ = 0;
   float step_period_s_ = 0.0f;  // 0 = not measured yet
-  bool bob_timed_ = false;      // this frame's walk is timed by the head bob (or the arm swing)
+  bool clocked_ = false;        // this frame's walk is timed by a clock: the head bob or the arm swing
   float clock_period_s_ = 0.0f; // step period of the clock timing this frame's walk
   // Arm-swing tracking (gait phase without a head bob).
   float arm_smooth_m_ = 0.0f, arm_prev_m_ = 0.0f, arm_prev2_m_ = 0.0f, arm_hi_m_ = 0.0f, arm_lo_m_ = 0.0f;
