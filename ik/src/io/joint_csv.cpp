@@ -5,20 +5,10 @@
 #include <fstream>
 #include <vector>
 
+#include "csv_cells.hpp"
+
 namespace proprio::ik::io {
 namespace {
-
-std::vector<std::string> SplitCells(const std::string& s) {
-  std::vector<std::string> out(1);
-  for (char c : s) {
-    if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back().push_back(c);
-    }
-  }
-  return out;
-}
 
 bool ParseNumber(const std::string& s, double& v) {
   char* end = nullptr;

@@ -5,29 +5,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "csv_cells.hpp"
+
 #include "proprio/ik/skeleton.hpp"
 #include "proprio/ik/tpose_calibration.hpp"
 
 namespace proprio::ik::io {
 namespace {
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur.push_back(c);
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 bool ParseVec3(const std::string& s, glm::vec3& v) {
-  const auto parts = Split(s, ',');
+  const auto parts = SplitCells(s);
   if (parts.size() != 3) return false;
   for (int i = 0; i < 3; ++i) {
     char* end = nullptr;
@@ -101,7 +88,7 @@ bool ReadSparseCsv(const std::string& path, SparseClip& clip, std::string& error
       continue;
     }
     if (header.empty()) {
-      header = Split(line, ',');
+      header = SplitCells(line);
       for (std::size_t i = 0; i < header.size(); ++i) {
         if (header[i] == "frame") frame_col = static_cast<int>(i);
         if (header[i] == "time_s") time_col = static_cast<int>(i);
@@ -121,7 +108,7 @@ bool ReadSparseCsv(const std::string& path, SparseClip& clip, std::string& error
           }
       continue;
     }
-    const auto cells = Split(line, ',');
+    const auto cells = SplitCells(line);
     if (cells.size() < header.size()) {
       error = path + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
               " values, got " + std::to_string(cells.size());

@@ -11,6 +11,18 @@ namespace proprio::ik {
 namespace {
 glm::vec3 Flat(const glm::vec3& v) noexcept { return {v.x, 0.0f, v.z}; }
 float SmoothStep(float s) noexcept { return s * s * (3.0f - 2.0f * s); }
+// A clock's step period: the mean of the last estimate and this interval, when the interval
+// is a plausible step (shared by the head-bob and the arm-swing clocks).
+void UpdatePeriod(float& period_s, float since_s, const StepperParams& p) noexcept {
+  if (since_s > p.min_step_period_s && since_s < p.max_step_period_s) {
+    period_s = period_s > 0.0f ? 0.5f * (period_s + since_s) : since_s;
+  }
+}
+// A swing still under way finishes within `within_s` (it still lands on its spot: no slide).
+void LandWithin(FootState& foot, float within_s) noexcept {
+  const float left = 1.0f - foot.phase;
+  if (left * foot.swing_s > within_s) foot.swing_s = within_s / std::max(left, 1e-3f);
+}
 }  // namespace
 
 bool FootStepper::Validate(const StepperInput& in) const noexcept {
@@ -78,9 +90,7 @@ bool FootStepper::DetectBobMinimum(const StepperInput& in) noexcept {
       head_peak_m_ - head_prev_m_ > p_.bob_min_dip_m * in.scale) {
     const float since_s = last_min_t_ns_ > 0 ? static_cast<float>(in.t_ns - last_min_t_ns_) * 1e-9f : 0.0f;
     if (last_min_t_ns_ == 0 || since_s > p_.min_step_period_s) {
-      if (since_s > p_.min_step_period_s && since_s < p_.max_step_period_s) {
-        step_period_s_ = step_period_s_ > 0.0f ? 0.5f * (step_period_s_ + since_s) : since_s;
-      }
+      UpdatePeriod(step_period_s_, since_s, p_);
       last_min_t_ns_ = in.t_ns;
       head_peak_m_ = head_prev_m_;
       minimum = true;
@@ -115,9 +125,7 @@ int FootStepper::DetectArmExtreme(const StepperInput& in, float dt_s) noexcept {
     if (arm_last_t_ns_ > 0 && since_s < p_.min_step_period_s) {
       sign = 0;  // too soon after the last extreme: noise
     } else {
-      if (since_s > p_.min_step_period_s && since_s < p_.max_step_period_s) {
-        arm_period_s_ = arm_period_s_ > 0.0f ? 0.5f * (arm_period_s_ + since_s) : since_s;
-      }
+      UpdatePeriod(arm_period_s_, since_s, p_);
       arm_last_t_ns_ = in.t_ns;
       arm_last_sign_ = sign;
       arm_hi_m_ = arm_lo_m_ = arm_prev_m_;
@@ -227,8 +235,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
         } else if (clocked && !other.planted && other.phase > p_.bob_land_phase) {
           // A clocked swing that cannot be set down where it is (out of reach) lands on its
           // spot within clock_rush_s (it never slides), so both feet are up only that long.
-          const float left = 1.0f - other.phase;
-          if (left * other.swing_s > p_.clock_rush_s) other.swing_s = p_.clock_rush_s / std::max(left, 1e-3f);
+          LandWithin(other, p_.clock_rush_s);
         }
         Lift(static_cast<int>(f), clocked ? ClockedSwing() : p_.swing_time_s, walking);
         any_swing = true;
@@ -236,9 +243,9 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     }
   }
 
-  // A clocked walk: each tick (head minimum or arm extreme) is double support. A swing still under way (past
-  // bob_land_phase) is the leading foot arriving late: it finishes within bob_land_s (it
-  // still lands on its spot, so it never slides). The trailing planted foot (furthest
+  // A clocked walk: each tick (head minimum or arm extreme) is double support. A swing
+  // still under way (past bob_land_phase) is the leading foot arriving late: it finishes
+  // within bob_land_s (it still lands on its spot, so it never slides). The trailing planted foot (furthest
   // behind along the travel) then swings, for a share of the measured step period, as soon
   // as both feet are down, within bob_lift_window_s of the minimum.
   if (clocked && double_support) {
@@ -247,9 +254,7 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     // The arm's extreme names the trailing foot: the side of the forward wrist.
     pending_pick_ = head_timed ? -1 : (arm_extreme > 0 ? 1 : 0);
     for (auto& foot : feet_) {
-      if (foot.planted || foot.phase < p_.bob_land_phase) continue;
-      const float left = 1.0f - foot.phase;
-      if (left * foot.swing_s > p_.bob_land_s) foot.swing_s = p_.bob_land_s / std::max(left, 1e-3f);
+      if (!foot.planted && foot.phase >= p_.bob_land_phase) LandWithin(foot, p_.bob_land_s);
     }
   }
   const bool lift_due = clocked && pending_lift_ &&
