@@ -1,11 +1,13 @@
 // FABRIK: converges on reachable targets with rigid segments and within the bend limit;
-// keeps the end exact (root slides) when the target is out of reach.
+// keeps the end exact (root slides) when the target is out of reach; a straight start
+// forgets the last shape (a walker's spine is not left bowed against the travel).
 #include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "proprio/ik/body_solver.hpp"
 #include "proprio/ik/fabrik.hpp"
 
 namespace proprio::ik {
@@ -62,6 +64,77 @@ TEST(Fabrik, UnreachableTargetKeepsTheEndExact) {
   ASSERT_TRUE(job.Run());
   EXPECT_LT(glm::length(p[4] - job.target_m), 1e-4f);
   EXPECT_NEAR(job.root_error_m, 0.3f, 1e-3f);  // the root slid up by the shortfall
+}
+
+// Largest distance of the inner points from the root -> end line.
+float MaxOffLine(const std::array<glm::vec3, 5>& p) {
+  const glm::vec3 u = glm::normalize(p[4] - p[0]);
+  float worst = 0.0f;
+  for (std::size_t i = 1; i < 4; ++i) {
+    const glm::vec3 d = p[i] - p[0];
+    worst = std::max(worst, glm::length(d - u * glm::dot(d, u)));
+  }
+  return worst;
+}
+
+// A chain whose target sits at its full length (the spine of an upright body) can only be
+// straight, but FABRIK converges slowly there: started from last frame's shape (here the
+// body moved 3 cm forward since), the old bow survives the iterations.
+TEST(Fabrik, StraightStartForgetsTheLastShape) {
+  auto solve = [](bool straight, std::array<glm::vec3, 5>& p) {
+    p = Straight();
+    for (auto& q : p) q.z += 0.03f;  // last frame's chain, 3 cm behind
+    FabrikJob job;
+    job.lengths_m = kLen;
+    job.root_m = {0.0f, 1.0f, 0.0f};
+    job.target_m = {0.0f, 1.5f, 0.0f};  // exactly the chain's length away
+    job.start_at_rest = straight;
+    job.points_m = p;
+    EXPECT_TRUE(job.Run());
+    EXPECT_LT(glm::length(p[4] - job.target_m), 1e-4f);
+    return job.root_error_m;
+  };
+  std::array<glm::vec3, 5> p{}, old{};
+  EXPECT_LT(solve(true, p), 1e-3f) << "the root stays where it was asked to be";
+  EXPECT_LT(MaxOffLine(p), 1e-3f);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(glm::length(p[i + 1] - p[i]), kLen[i], 1e-4f);
+  solve(false, old);
+  EXPECT_GT(MaxOffLine(old), 0.01f) << "the warm start keeps a bow (the test's contrast)";
+}
+
+// The solver: a walker at 1.4 m/s keeps the spine and chest joints on the pelvis -> neck
+// line. Warm-started from the last frame, they trailed it by 2.5-3.5 cm (mocap walkers: 0-1.3).
+TEST(Spine, WalkerSpineStaysOnThePelvisNeckLine) {
+  BodySolverConfig cfg;
+  cfg.head_joint_in_headset_m = glm::vec3(0.0f);
+  cfg.right_hand = OffsetFor(ControllerModel::wrist_marker);
+  cfg.left_hand = Mirrored(cfg.right_hand);
+  cfg.auto_tpose = false;
+  BodySolver solver(cfg);
+  const BodyDimensions& b = solver.dimensions();
+  BodyOutput out;
+  glm::vec3 head{0.0f, b.head_joint_height_m, 0.0f};
+  float worst_m = 0.0f;
+  for (int f = 0; f < 360; ++f) {  // 1 s still, then 3 s forward (-z) at 1.4 m/s, 90 Hz
+    const float t = static_cast<float>(f) / 90.0f;
+    if (t > 1.0f) head.z -= 1.4f / 90.0f;
+    BodyInput in;
+    in.t_ns = 1'000'000'000 + static_cast<std::int64_t>(f) * 11'111'111;
+    in.head = {{head, glm::quat(1, 0, 0, 0)}, true, false};
+    const glm::vec3 hand{0.0f, 0.48f * b.height_m - b.head_joint_height_m, 0.0f};
+    in.left_hand = {{head + hand + glm::vec3(-0.2f, 0.0f, 0.0f), glm::quat(1, 0, 0, 0)}, true, false};
+    in.right_hand = {{head + hand + glm::vec3(0.2f, 0.0f, 0.0f), glm::quat(1, 0, 0, 0)}, true, false};
+    ASSERT_TRUE(solver.Run(in, out));
+    if (t < 2.0f) continue;  // at speed
+    const glm::vec3 pelvis = out.joints_world[index(Bone::hips)].position_m;
+    const glm::vec3 neck = out.joints_world[index(Bone::neck)].position_m;
+    const glm::vec3 u = glm::normalize(neck - pelvis);
+    for (Bone j : {Bone::spine, Bone::chest, Bone::upperChest}) {
+      const glm::vec3 d = out.joints_world[index(j)].position_m - pelvis;
+      worst_m = std::max(worst_m, glm::length(d - u * glm::dot(d, u)));
+    }
+  }
+  EXPECT_LT(worst_m, 0.005f);
 }
 
 TEST(Fabrik, RejectsBadChains) {

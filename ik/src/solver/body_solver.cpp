@@ -229,15 +229,12 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
                                        b.chest_height_m - b.spine_height_m,
                                        b.upper_chest_height_m - b.chest_height_m,
                                        b.neck_height_m - b.upper_chest_height_m};
-  if (!has_last_) {
-    float acc = 0.0f;
-    spine_m_[0] = po.pelvis_m;
-    for (std::size_t i = 0; i < 4; ++i) {
-      acc += spine_len[i];
-      spine_m_[i + 1] = po.pelvis_m + up * acc;
-    }
-  }
   FabrikJob fab;
+  // Each frame from the rest shape, not last frame's world shape (that left a walker's spine
+  // bowed against the travel). A pelvis nearer the neck than the trunk's length bows the back
+  // out behind, as the mocap spines do when the trunk flexes.
+  fab.start_at_rest = true;
+  fab.bow_direction = -fwd;
   fab.lengths_m = spine_len;
   fab.root_m = po.pelvis_m;
   fab.target_m = neck;

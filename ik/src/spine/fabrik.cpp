@@ -26,6 +26,41 @@ glm::vec3 Place(const glm::vec3& cur, const glm::vec3& next, float len, const gl
 }
 }  // namespace
 
+void FabrikJob::StartAtRest(const glm::vec3& base_dir) const noexcept {
+  const std::size_t n = points_m.size();
+  const glm::vec3 chord = target_m - root_m;
+  const glm::vec3 u = SafeNormalize(chord, base_dir);
+  float total_m = 0.0f;
+  for (float l : lengths_m) total_m += l;
+  // Half the arc's angle, x: chord / length = sin(x) / x (series start, two Newton steps).
+  const float r = glm::length(chord) / total_m;
+  float x = 0.0f;
+  if (r < 0.9999f) {
+    x = std::min(std::sqrt(6.0f * (1.0f - std::max(r, 0.0f))), 3.0f);
+    for (int i = 0; i < 2; ++i) {
+      const float f = std::sin(x) / x - r;
+      const float df = (x * std::cos(x) - std::sin(x)) / (x * x);
+      if (df < -1e-6f) x = std::clamp(x - f / df, 1e-3f, 3.0f);
+    }
+  }
+  points_m[0] = root_m;
+  if (x < 1e-3f) {
+    for (std::size_t k = 0; k + 1 < n; ++k) points_m[k + 1] = points_m[k] + u * lengths_m[k];
+    return;
+  }
+  const glm::vec3 side = bow_direction - u * glm::dot(bow_direction, u);
+  const glm::vec3 b = SafeNormalize(side, std::fabs(u.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f)
+                                                                 : glm::vec3(1.0f, 0.0f, 0.0f));
+  const float radius_m = total_m / (2.0f * x);
+  float s_m = 0.0f;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    s_m += lengths_m[k];
+    const float psi = 2.0f * x * s_m / total_m;  // angle turned along the arc
+    points_m[k + 1] = root_m + u * (radius_m * (std::sin(x) - std::sin(x - psi))) +
+                      b * (radius_m * (std::cos(x - psi) - std::cos(x)));
+  }
+}
+
 bool FabrikJob::Validate() const noexcept {
   if (points_m.size() < 2 || lengths_m.size() + 1 != points_m.size()) return false;
   for (float l : lengths_m) {
@@ -43,6 +78,7 @@ bool FabrikJob::Run() const noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(points_m[i].x + points_m[i].y + points_m[i].z)) points_m[i] = root_m;
   }
+  if (start_at_rest) StartAtRest(base_dir);
   for (int it = 0; it < max_iterations; ++it) {
     iterations = it + 1;
     // Backward: from the end target down to the root (bend limit against the child side).

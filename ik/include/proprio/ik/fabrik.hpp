@@ -18,7 +18,14 @@ struct FabrikJob {
   int max_iterations = 12;
   float tolerance_m = 1e-4f;
   bool end_exact = true;  // when unreachable, slide the root so the end is still exact
-  // In/out: the chain, warm-started from the previous solve (caller-owned).
+  // Start from the rest shape instead of the chain's last one: the straight root -> target
+  // line, or, when the target is nearer than the chain's length, a circular arc of that
+  // length bowed towards bow_direction (a straight start would stay straight). A chain at
+  // full stretch converges slowly, so a warm start from the last frame's world shape keeps
+  // its bow: a walker's spine lagged 2.5-3.5 cm behind the line, against the travel.
+  bool start_at_rest = false;
+  glm::vec3 bow_direction{0.0f, 0.0f, 1.0f};
+  // In/out: the chain, warm-started from the previous solve unless start_at_rest (caller-owned).
   std::span<glm::vec3> points_m;
   // Outputs.
   mutable int iterations = 0;
@@ -26,6 +33,9 @@ struct FabrikJob {
 
   [[nodiscard]] bool Validate() const noexcept;
   bool Run() const noexcept;
+
+ private:
+  void StartAtRest(const glm::vec3& base_dir) const noexcept;
 };
 
 }  // namespace proprio::ik
