@@ -102,6 +102,31 @@ TEST(Fabrik, StraightStartForgetsTheLastShape) {
   EXPECT_GT(MaxOffLine(old), 0.01f) << "the warm start keeps a bow (the test's contrast)";
 }
 
+// A target nearer than the chain's length: the rest start is an arc bowed towards the side
+// asked for, so the solve keeps the root and bends that way (a straight start cannot bend:
+// every pass keeps the points on the line, and the root slides instead).
+TEST(Fabrik, RestStartBowsTowardsTheBowDirection) {
+  for (float side : {1.0f, -1.0f}) {
+    std::array<glm::vec3, 5> p{};
+    for (auto& q : p) q = glm::vec3(0.3f, 0.2f, -0.1f);  // any last shape
+    FabrikJob job;
+    job.lengths_m = kLen;
+    job.root_m = {0.0f, 1.0f, 0.0f};
+    job.target_m = {0.0f, 1.48f, 0.0f};  // 2 cm nearer than the chain's 0.50 m
+    job.start_at_rest = true;
+    job.bow_direction = {0.0f, 0.0f, side};
+    job.points_m = p;
+    ASSERT_TRUE(job.Run());
+    EXPECT_LT(glm::length(p[4] - job.target_m), 1e-4f);
+    EXPECT_LT(job.root_error_m, 1e-3f) << "the root stays";
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(glm::length(p[i + 1] - p[i]), kLen[i], 1e-3f);
+    for (std::size_t i = 1; i < 4; ++i) {
+      EXPECT_GT(side * p[i].z, 0.02f) << "joint " << i << " bows towards the side asked for";
+      EXPECT_NEAR(p[i].x, 0.0f, 1e-4f);
+    }
+  }
+}
+
 // The solver: a walker at 1.4 m/s keeps the spine and chest joints on the pelvis -> neck
 // line. Warm-started from the last frame, they trailed it by 2.5-3.5 cm (mocap walkers: 0-1.3).
 TEST(Spine, WalkerSpineStaysOnThePelvisNeckLine) {
