@@ -127,6 +127,23 @@ TEST(Fabrik, RestStartBowsTowardsTheBowDirection) {
   }
 }
 
+// A bow hint along the chord says nothing about the side: the start still bends (some
+// perpendicular), so the root stays and the end is exact.
+TEST(Fabrik, RestStartWithAHintAlongTheChordStillBends) {
+  std::array<glm::vec3, 5> p{};
+  FabrikJob job;
+  job.lengths_m = kLen;
+  job.root_m = {0.0f, 1.0f, 0.0f};
+  job.target_m = {0.0f, 1.48f, 0.0f};
+  job.start_at_rest = true;
+  job.bow_direction = {0.0f, 2.0f, 0.0f};
+  job.points_m = p;
+  ASSERT_TRUE(job.Run());
+  EXPECT_LT(glm::length(p[4] - job.target_m), 1e-4f);
+  EXPECT_LT(job.root_error_m, 1e-3f);
+  EXPECT_GT(MaxOffLine(p), 0.02f);
+}
+
 // The solver: a walker at 1.4 m/s keeps the spine and chest joints on the pelvis -> neck
 // line. Warm-started from the last frame, they trailed it by 2.5-3.5 cm (mocap walkers: 0-1.3).
 TEST(Spine, WalkerSpineStaysOnThePelvisNeckLine) {

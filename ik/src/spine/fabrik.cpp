@@ -48,9 +48,13 @@ void FabrikJob::StartAtRest(const glm::vec3& base_dir) const noexcept {
     for (std::size_t k = 0; k + 1 < n; ++k) points_m[k + 1] = points_m[k] + u * lengths_m[k];
     return;
   }
-  const glm::vec3 side = bow_direction - u * glm::dot(bow_direction, u);
-  const glm::vec3 b = SafeNormalize(side, std::fabs(u.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f)
-                                                                 : glm::vec3(1.0f, 0.0f, 0.0f));
+  // The bow's side, perpendicular to the chord (any perpendicular if the hint is along it).
+  glm::vec3 side = bow_direction - u * glm::dot(bow_direction, u);
+  if (!(glm::dot(side, side) > 1e-12f)) {
+    const glm::vec3 a = std::fabs(u.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+    side = a - u * glm::dot(a, u);
+  }
+  const glm::vec3 b = glm::normalize(side);
   const float radius_m = total_m / (2.0f * x);
   float s_m = 0.0f;
   for (std::size_t k = 0; k + 1 < n; ++k) {
