@@ -144,8 +144,8 @@ TEST(SharedClipRegression, MpjpeStaysWithinThresholds) {
   const double lower_cm = 100.0 * sum_lower / static_cast<double>(frames);
   const double hands_cm = 100.0 * sum_hands / static_cast<double>(frames);
   std::printf("  frame-weighted: MPJPE %.2f cm, lower %.2f cm, hands %.2f cm\n", all_cm, lower_cm, hands_cm);
-  EXPECT_LT(all_cm, 6.95);  // today 6.77
-  EXPECT_LT(lower_cm, 11.0);  // today 10.77
+  EXPECT_LT(all_cm, 6.90);  // today 6.72
+  EXPECT_LT(lower_cm, 11.0);  // today 10.78
   EXPECT_LT(hands_cm, 0.5);
 }
 
