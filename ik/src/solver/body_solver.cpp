@@ -240,9 +240,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   fab.target_m = neck;
   fab.max_bend_rad = cfg_.spine_bend_limit_rad;
   fab.root_direction = po.orientation * up;
-  fab.points_m = spine_m_;
+  std::array<glm::vec3, 5> spine_m{};  // hips, spine, chest, upperChest, neck (rewritten from rest)
+  fab.points_m = spine_m;
   fab.Run();
-  const glm::vec3 pelvis = spine_m_[0];
+  const glm::vec3 pelvis = spine_m[0];
 
   // 7. Arms: chest turned partly towards the gaze and the hands.
   const float head_yaw_off = WrapPi(HeadingOf(q_head) - heading);
@@ -254,12 +255,12 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
     if (w > 0.0f) hands_yaw_off = w * WrapPi(std::atan2(-mid.x, -mid.z) - heading);
   }
   const float chest_yaw = heading + std::clamp(cfg_.chest_twist_share * (head_yaw_off + hands_yaw_off), -0.6f, 0.6f);
-  const glm::quat q_chest = BoneOrientation(HeadingRotation(chest_yaw), up, spine_m_[4] - spine_m_[2]);
+  const glm::quat q_chest = BoneOrientation(HeadingRotation(chest_yaw), up, spine_m[4] - spine_m[2]);
   std::array<ArmOutput, 2> arm{};
   for (std::size_t s = 0; s < 2; ++s) {
     ArmInput ai;
     ai.side = static_cast<int>(s);
-    ai.upper_chest_m = spine_m_[3];
+    ai.upper_chest_m = spine_m[3];
     ai.torso = q_chest;
     ai.wrist_target_m = wrist[s];
     ai.forearm_dir = forearm[s];
@@ -311,10 +312,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   }
   std::array<glm::vec3, kBoneCount> p{};
   p[index(Bone::hips)] = pelvis;
-  p[index(Bone::spine)] = spine_m_[1];
-  p[index(Bone::chest)] = spine_m_[2];
-  p[index(Bone::upperChest)] = spine_m_[3];
-  p[index(Bone::neck)] = spine_m_[4];
+  p[index(Bone::spine)] = spine_m[1];
+  p[index(Bone::chest)] = spine_m[2];
+  p[index(Bone::upperChest)] = spine_m[3];
+  p[index(Bone::neck)] = spine_m[4];
   p[index(Bone::head)] = head;
   for (std::size_t s = 0; s < 2; ++s) {
     const std::size_t o = s * 4;

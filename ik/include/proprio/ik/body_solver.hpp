@@ -105,7 +105,6 @@ class BodySolver {
   TPoseDetector tpose_;
   FootStepper stepper_;
   std::array<ArmSolver, 2> arms_;
-  std::array<glm::vec3, 5> spine_m_{};  // hips, spine, chest, upperChest, neck (FABRIK buffer, restarted each frame)
   glm::vec3 last_pelvis_m_{0.0f};
   glm::vec3 last_neck_m_{0.0f};
   glm::vec3 neck_velocity_mps_{0.0f};
