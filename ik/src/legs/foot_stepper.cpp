@@ -10,7 +10,6 @@
 namespace proprio::ik {
 namespace {
 glm::vec3 Flat(const glm::vec3& v) noexcept { return {v.x, 0.0f, v.z}; }
-float SmoothStep(float s) noexcept { return s * s * (3.0f - 2.0f * s); }
 // A clock's step period: the mean of the last estimate and this interval, when the interval
 // is a plausible step (shared by the head-bob and the arm-swing clocks).
 void UpdatePeriod(float& period_s, float since_s, const StepperParams& p) noexcept {
@@ -201,8 +200,12 @@ bool FootStepper::Run(const StepperInput& in, StepperOutput& out) noexcept {
     // The swing starts at the height the foot left from (a raised heel), not on the floor.
     // The lift is sin^2, not sin: it leaves and meets the floor at zero vertical speed (sin
     // landed at pi x lift / swing, ~0.4 m/s, and stopped dead: a velocity step per landing).
+    const float lift_share =
+        p_.lift_full_distance_m > 0.0f
+            ? std::clamp(glm::length(Flat(to - foot.from_m)) / (p_.lift_full_distance_m * in.scale), p_.lift_min_share, 1.0f)
+            : 1.0f;
     foot.ankle_m.y = foot.from_m.y + (in.ankle_height_m - foot.from_m.y) * s +
-                     p_.lift_m * in.scale * std::sin(3.14159265f * ph) * std::sin(3.14159265f * ph);
+                     lift_share * p_.lift_m * in.scale * std::sin(3.14159265f * ph) * std::sin(3.14159265f * ph);
     foot.yaw_rad = foot.from_yaw_rad + WrapPi(in.heading_rad - foot.from_yaw_rad) * s;
     if (foot.phase >= 1.0f) {
       foot.planted = true;

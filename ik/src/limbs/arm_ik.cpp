@@ -42,8 +42,7 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
   const float up_or_forward = std::clamp(glm::dot(reach_dir, up) + glm::dot(reach_dir, -back), 0.0f, 1.0f);
   if (in.hand_valid && share > p_.reach_start && up_or_forward > 0.0f) {
     // Eased in (smoothstep), so the shoulder's speed does not step as the reach crosses reach_start.
-    const float c = std::clamp((share - p_.reach_start) / (1.2f - p_.reach_start), 0.0f, 1.0f);
-    const float k = up_or_forward * c * c * (3.0f - 2.0f * c);
+    const float k = up_or_forward * SmoothStep((share - p_.reach_start) / (1.2f - p_.reach_start));
     const glm::vec3 arm = shoulder - out.clavicle_m;
     const glm::vec3 axis = glm::cross(arm, target - out.clavicle_m);
     if (glm::length(axis) > 1e-6f) {
@@ -60,7 +59,13 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
     // The hand's forearm, then a little further back: the mocap elbows sit 1-3 cm behind
     // where the forearm direction alone puts them, on both rig families.
     const glm::vec3 elbow_hint = target + (in.forearm_dir + p_.elbow_back_share * back) * b.forearm_m;
-    const glm::vec3 hand_pole = SafeNormalize(Perp(elbow_hint - shoulder, axis), torso_pole);
+    const glm::vec3 hint_off_line = Perp(elbow_hint - shoulder, axis);
+    glm::vec3 hand_pole = SafeNormalize(hint_off_line, torso_pole);
+    if (has_normal_ && p_.hand_pole_full_share > 0.0f) {
+      const float m = std::clamp(glm::length(hint_off_line) / (p_.hand_pole_full_share * b.forearm_m), 0.0f, 1.0f);
+      const glm::vec3 last_pole = SafeNormalize(glm::cross(last_normal_, axis), hand_pole);
+      hand_pole = SafeNormalize(m * hand_pole + (1.0f - m) * last_pole, hand_pole);
+    }
     pole = p_.hand_pole_weight * hand_pole + (1.0f - p_.hand_pole_weight) * torso_pole;
   }
   TwoBoneInput ik;

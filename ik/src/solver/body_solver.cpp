@@ -188,9 +188,10 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
                            ? std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f)
                            : 0.0f;
     const float speed_mps = has_last_ ? glm::length(neck_velocity_mps_) : 0.0f;
-    const float moving = std::clamp((speed_mps - cfg_.stance_hold_lo_mps * scale) /
-                                        std::max((cfg_.stance_hold_hi_mps - cfg_.stance_hold_lo_mps) * scale, 1e-3f),
-                                    0.0f, 1.0f);
+    // Smoothstep, not a clamped ramp: the ramp's kinks at either end stepped the hips' speed.
+    const float moving = SmoothStep(std::clamp((speed_mps - cfg_.stance_hold_lo_mps * scale) /
+                                                   std::max((cfg_.stance_hold_hi_mps - cfg_.stance_hold_lo_mps) * scale, 1e-3f),
+                                               0.0f, 1.0f));
     const float tau_s = cfg_.stance_memory_s + (cfg_.travel_smoothing_s - cfg_.stance_memory_s) * moving;
     if (!has_last_) neck_slow_m_ = Flat(neck);
     neck_slow_m_ += (dt_s / (tau_s + dt_s)) * (Flat(neck) - neck_slow_m_);
@@ -203,7 +204,24 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   // 5. Pelvis from the neck and the posture; walking (upright, feet lagging) is not a lean.
   PelvisInput pin;
   pin.neck_m = neck;
-  pin.support_centre_m = support + (Flat(neck) - support) * upright;
+  // The feet's centre as the hips follow it (critically damped; implicit Euler, so stable at
+  // any frame rate), and the upright share eased with a smoothstep for the pelvis only: the
+  // clamped ramp's kinks as the trunk starts and stops bending stepped the hips' speed (bow:
+  // 4 of its 5 pelvis jerk peaks). The stepper's balance point keeps the plain ramp, so no
+  // step decision moves.
+  if (!has_last_ || cfg_.support_smoothing_s <= 0.0f) {
+    support_smooth_m_ = support;
+    support_rate_mps_ = glm::vec3(0.0f);
+  } else if (in.t_ns > last_t_ns_) {
+    const float dt_s = std::min(static_cast<float>(in.t_ns - last_t_ns_) * 1e-9f, 0.1f);
+    const float w = 1.0f / cfg_.support_smoothing_s;
+    support_rate_mps_ = (support_rate_mps_ + (dt_s * w * w) * (support - support_smooth_m_)) /
+                        (1.0f + 2.0f * w * dt_s + w * w * dt_s * dt_s);
+    support_smooth_m_ += support_rate_mps_ * dt_s;
+  }
+  const float upright_pelvis = SmoothStep(upright);
+  pin.support_centre_m = support_smooth_m_ + (Flat(neck) - support_smooth_m_) * upright_pelvis;
+  pin.feet_centre_m = support_smooth_m_;
   pin.heading_rad = heading;
   pin.standing_pelvis_height_m = b.pelvis_height_m;
   pin.trunk_length_m = trunk;
@@ -224,7 +242,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   PelvisOutput po = PlacePelvis(cfg_.pelvis, pin);
   // Applied after the placement (not as its support point), so the bend direction there does
   // not flip as the sway crosses the average (that made the hips jitter).
-  po.pelvis_m += (hips_xz - Flat(neck)) * upright;
+  po.pelvis_m += (hips_xz - Flat(neck)) * upright_pelvis;
   if (oracle_ != nullptr) {
     if (oracle_->pelvis_xz) po.pelvis_m = glm::vec3(oracle_->pelvis_m.x, po.pelvis_m.y, oracle_->pelvis_m.z);
     if (oracle_->pelvis_y) po.pelvis_m.y = oracle_->pelvis_m.y;

@@ -14,6 +14,11 @@ namespace proprio::ik {
 
 struct ArmParams {
   float hand_pole_weight = 0.8f;   // trust in the hand's forearm direction
+  // The forearm's elbow hint says nothing about the bend plane when it lies on the
+  // shoulder-wrist line (a straight arm): its direction off the line can turn half-way round
+  // in one frame (the elbow swung 2.5 cm). Below this share of the forearm's length off the
+  // line, the hint fades into the last frame's bend plane instead.
+  float hand_pole_full_share = 0.5f;
   float elbow_back_share = 0.2f;   // the hand's elbow hint moves back by this x forearm (torso frame)
   float reach_start = 0.85f;       // clavicle starts to follow beyond this share of reach
   float max_clavicle_rad = 0.35f;  // at full reach
@@ -25,7 +30,7 @@ struct ArmParams {
   // elbow and wrist ends, the default of Unity's HumanDescription.lowerArmTwist.
   float forearm_twist_share = 0.5f;
   float max_hand_roll_rad = 4.71f;  // unwrapped roll beyond +-270 deg wraps (no endless winding)
-  float soft_reach_share = 0.03f;  // of the arm's reach: soft IK (two_bone_ik.hpp), no elbow pop
+  float soft_reach_share = 0.05f;  // of the arm's reach: soft IK (two_bone_ik.hpp), no elbow pop
 };
 
 struct ArmInput {

@@ -47,6 +47,10 @@ struct BodySolverConfig {
   float walk_upright_hi_mps = 0.8f;
   float walk_upright_max_drop = 0.2f;  // share of the trunk length (0 = off); gait bob is ~0.1
   float posture_bias_smoothing_s = 0.3f;  // easing of the posture state's effect on the pelvis
+  // The pelvis follows the feet's centre through a critically damped spring of this time
+  // constant: a foot that lands stops dead, and the hips (half its motion while bent)
+  // stopped with it. The stepper still reads the feet unfiltered.
+  float support_smoothing_s = 0.06f;
   // Soft reach of the legs' two-bone IK (share of the leg's length, two_bone_ik.hpp): the knee
   // of a leg straightening at a heel lift or a step's start no longer pops (knee jitter on the
   // Bandai walks 9-10 vs 2 ground truth, 0.05: 3-5). The bones stretch up to ~6 % near full
@@ -119,6 +123,8 @@ class BodySolver {
   glm::vec3 neck_velocity_mps_{0.0f};
   glm::vec3 neck_slow_m_{0.0f};  // the neck's slow average over the floor (where the user stands)
   float posture_bias_ = 0.0f;  // eased crouch (+) / lean (-) confidence fed to the pelvis
+  glm::vec3 support_smooth_m_{0.0f};   // the feet's centre as the pelvis follows it
+  glm::vec3 support_rate_mps_{0.0f};   // ... and its rate
   std::int64_t last_t_ns_ = 0;
   PostureOutput posture_{};
   Locomotion locomotion_{};  // teleport arc and accumulated world offset (persists)

@@ -37,4 +37,11 @@ namespace proprio::ik {
 // Wraps an angle to (-pi, pi].
 [[nodiscard]] float WrapPi(float a_rad) noexcept;
 
+// 3s^2 - 2s^3 of s clamped to [0, 1]: a blend whose rate starts and ends at zero, so what it
+// drives has no kink (no step in speed) where the blend starts or stops.
+[[nodiscard]] inline float SmoothStep(float s) noexcept {
+  const float c = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
+  return c * c * (3.0f - 2.0f * c);
+}
+
 }  // namespace proprio::ik

@@ -22,6 +22,11 @@ struct StepperParams {
   float turn_threshold_rad = 0.9f;    // foot yaw this far from the heading -> step (~50 deg)
   float swing_time_s = 0.45f;
   float lift_m = 0.06f;               // ankle lift at mid-swing
+  // A short step lifts less: the lift is lift_m x (distance to the landing spot /
+  // lift_full_distance_m), at least lift_min_share of it. A 3 cm shuffle no longer goes
+  // 6 cm up and down in 0.45 s (bow: the ankle's jitter 18x the actor's).
+  float lift_full_distance_m = 0.30f;
+  float lift_min_share = 0.2f;
   // A walking swing leaves the floor already moving: over its first half the progress along
   // the path is smoothstep(s) + launch x (s - smoothstep(s)) of the phase s, so it starts at
   // `launch` x its mean speed (< 3 keeps it moving forward); from half-way on it is the

@@ -5,6 +5,8 @@
 // body rises (a jump). A crouch/lean state from the classifier scales the back shift.
 #pragma once
 
+#include <optional>
+
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
@@ -25,6 +27,11 @@ struct PelvisParams {
 struct PelvisInput {
   glm::vec3 neck_m{0.0f};            // world
   glm::vec3 support_centre_m{0.0f};  // where the standing pelvis sits over the feet (floor)
+  // Where the feet are (floor): the upper body bends away from here and the hips go back
+  // the other way. Unset: the support centre. The solver moves the support centre under the
+  // neck as the trunk rights itself; the bend direction taken from that point swung round
+  // to the heading the moment it reached the neck (a 7 mm step of the hips in one frame).
+  std::optional<glm::vec3> feet_centre_m;
   float heading_rad = 0.0f;
   float standing_pelvis_height_m = 1.0f;
   float trunk_length_m = 0.5f;       // pelvis -> neck, standing
