@@ -20,8 +20,9 @@ constexpr DeviceTableCaps kViveHmd{1000.0f, 4.0f, 0.0f, false, false, false};
 constexpr DeviceTableCaps kIndexHmd{1000.0f, 4.0f, 0.0f, false, false, false};
 constexpr DeviceTableCaps kIndexController{250.0f, 8.0f, 0.0f, false, false, true};
 constexpr DeviceTableCaps kLighthouseNone{0.0f, 0.0f, 0.0f, false, false, false};
-// Watchman dongles answered range report 01 03 02: +-2000 dps, +-8 g (MPU-6500 codes).
-constexpr DeviceTableCaps kWatchman{0.0f, 8.0f, 2000.0f, false, false, true};
+// Watchman dongles answered range report 01 03 02: +-2000 dps, +-8 g (MPU-6500 codes); one IMU
+// sample per ~4 ms radio message in both the wand and the Index controller captures.
+constexpr DeviceTableCaps kWatchman{250.0f, 8.0f, 2000.0f, false, false, true};
 // DS4/DualSense: one sample per report, 250 Hz on USB (4 ms); BT rate set by the host, kernel 4 ms.
 constexpr DeviceTableCaps kSonyPad{250.0f, 0.0f, 0.0f, false, false, true};
 // Move: ZCM1 has a magnetometer, ZCM2 does not; rates/ranges not documented in our sources.
@@ -48,10 +49,13 @@ constexpr std::array kTable{
                      kViveHmd, "same 0x20 report as the Vive; axes come from its config"},
     DeviceTableEntry{0x28de, 0x2300, kUsb, 0, "", "", "Valve Lighthouse device", R::unknown,
                      kLighthouseNone, "unrecognised product string on 28de:2300 (tracker?)"},
-    DeviceTableEntry{0x28de, 0x2101, kUsb, -1, "", "", "Valve Watchman receiver (Vive wand)",
-                     R::unknown, kWatchman, "radio reports 0x23/0x24 are not decoded yet"},
-    DeviceTableEntry{0x28de, 0x2102, kUsb, -1, "", "", "Valve Watchman receiver (Index controller)",
-                     R::unknown, kWatchman, "radio reports 0x23/0x24 are not decoded yet"},
+    // The receiver's PID says which message generation it speaks (Monado watchman_gen); the
+    // captures pair 2101 with a Vive wand and 2102 with an Index controller.
+    DeviceTableEntry{0x28de, 0x2101, kUsb, -1, "", "watchman-vive-wand", "Valve Watchman receiver (Vive wand)",
+                     R::unknown, kWatchman, "radio reports 0x23/0x24; lightcap skipped"},
+    DeviceTableEntry{0x28de, 0x2102, kUsb, -1, "", "watchman-index-controller",
+                     "Valve Watchman receiver (Index controller)", R::unknown, kWatchman,
+                     "radio reports 0x23/0x24; lightcap skipped"},
     // --- Sony DualShock 4 (v1, v2, USB wireless adapter) ---
     DeviceTableEntry{0x054c, 0x05c4, kUsb, -1, "", "ds4-usb", "Sony DualShock 4", R::unknown, kSonyPad, ""},
     DeviceTableEntry{0x054c, 0x05c4, kBt, -1, "", "ds4-bt", "Sony DualShock 4", R::unknown, kSonyPad, ""},

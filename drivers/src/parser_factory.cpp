@@ -7,8 +7,9 @@
 namespace proprio::drivers {
 
 namespace {
-constexpr std::array<std::string_view, 13> kNames{
-    "vive-hmd",     "index-hmd",    "index-controller", "ds4-usb",     "ds4-bt",
+constexpr std::array<std::string_view, 15> kNames{
+    "vive-hmd",     "index-hmd",    "index-controller", "watchman-vive-wand", "watchman-index-controller",
+    "ds4-usb",      "ds4-bt",
     "dualsense-usb", "dualsense-bt", "joycon-left",      "joycon-right", "psmove-zcm1",
     "psmove-zcm2",  "psvr",         "hydra"};
 }

@@ -9,6 +9,7 @@
 
 #include "proprio/drivers/device_table.hpp"
 #include "proprio/drivers/parser_factory.hpp"
+#include "proprio/drivers/protocol.hpp"
 
 namespace pd = proprio::drivers;
 
@@ -93,6 +94,18 @@ TEST(DeviceTable, Lighthouse2300IsToldApartByProductString) {
   ASSERT_NE(other, nullptr);
   EXPECT_TRUE(other->parser.empty()) << "an unknown 2300 product must not be guessed";
   EXPECT_EQ(pd::match_device(0x28de, 0x2300, Bus::usb, 1, "Valve Index HMD"), nullptr) << "lightcap interface";
+}
+
+TEST(DeviceTable, WatchmanReceiversDecodeTheirRadioReports) {
+  using pd::Bus;
+  const auto* wand = pd::match_device(0x28de, 0x2101, Bus::usb, 0, "Valve Software Watchman Dongle");
+  const auto* index = pd::match_device(0x28de, 0x2102, Bus::usb, 0, "Valve Software Watchman Dongle");
+  ASSERT_NE(wand, nullptr);
+  ASSERT_NE(index, nullptr);
+  EXPECT_EQ(wand->parser, "watchman-vive-wand");
+  EXPECT_EQ(index->parser, "watchman-index-controller");
+  EXPECT_TRUE(index->caps.has_inputs);
+  EXPECT_EQ(pd::find_protocol(index->parser)->startup.size(), 3u);
 }
 
 TEST(DeviceTable, KnownIdsIncludeNonStreamingFunctions) {

@@ -69,13 +69,14 @@ TEST(Diagnose, VanishedNodeSaysReplug) {
 TEST(Diagnose, RecognisedWithoutDecoderSaysWhy) {
   pd::HidrawInfo info;
   info.devnode = "/dev/hidraw6";
-  info.vid = 0x28de;
-  info.pid = 0x2102;
+  info.vid = 0x28de;  // 28de:2300 with a product string no entry knows (a tracker?)
+  info.pid = 0x2300;
   info.interface_number = 0;
+  info.hid_name = "Valve Software Something New";
   const pd::Diagnosis d = pd::diagnose(pd::classify(info), granted(), pd::RuleCheck{}, 1000);
   EXPECT_EQ(d.verdict, pd::Verdict::no_decoder);
-  EXPECT_NE(d.line.find("hidraw6 is a Valve Watchman receiver"), std::string::npos) << d.line;
-  EXPECT_NE(d.line.find("not decoded yet"), std::string::npos) << d.line;
+  EXPECT_NE(d.line.find("hidraw6 is a Valve Lighthouse device"), std::string::npos) << d.line;
+  EXPECT_NE(d.line.find("unrecognised product string"), std::string::npos) << d.line;
 }
 
 TEST(Diagnose, OtherInterfaceAndUnsupportedDevices) {

@@ -234,9 +234,13 @@ TEST(Hotplug, UdevEventsAreClassifiedAgainstTheTable) {
   ev.info.pid = 0xc52b;
   m.handle(ev, 0);
   ev.info.devnode = "/dev/hidraw2";
-  ev.info.vid = 0x28de;  // Watchman: recognised but no decoder: ignored
-  ev.info.pid = 0x2102;
+  ev.info.vid = 0x28de;  // a Lighthouse device we cannot name: recognised, no decoder: ignored
+  ev.info.pid = 0x2300;
+  ev.info.interface_number = 0;
+  ev.info.hid_name = "Valve Software Something New";
   m.handle(ev, 0);
+  ev.info.interface_number = -1;
+  ev.info.hid_name.clear();
   EXPECT_TRUE(m.slots().empty());
   EXPECT_EQ(b.opens, 0);
 

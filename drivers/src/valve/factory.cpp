@@ -2,12 +2,14 @@
 // - feature_reports: the 0x01 range reply, and/or the 0x11 config chunk replies in read order
 //   (a 0x10 reply is accepted and ignored), which are inflated and applied as the config;
 // - config_json: an already-inflated config (e.g. `proprio decode --config x.json`), applied last.
+// The same inputs build the wired parsers (valve_imu.hpp) and the Watchman receivers' (watchman.hpp).
 #include <cstdio>
 
 #include "../families.hpp"
 #include "proprio/drivers/valve/valve_config.hpp"
 #include "proprio/drivers/valve/valve_imu.hpp"
 #include "proprio/drivers/valve/valve_protocol.hpp"
+#include "proprio/drivers/valve/watchman.hpp"
 
 namespace proprio::drivers::detail {
 
@@ -22,9 +24,11 @@ std::string feature_error(std::size_t index, std::uint8_t id, const char* what) 
 std::unique_ptr<ImuParser> make_valve_parser(std::string_view name, const ParserConfig& config,
                                              std::string& error) {
   const valve::VariantInfo* info = valve::find_variant(name);
-  if (info == nullptr) return nullptr;
+  const valve::WatchmanVariant* watchman = valve::find_watchman_variant(name);
+  if (info == nullptr && watchman == nullptr) return nullptr;
 
-  valve::ImuCalibration cal = valve::default_calibration(info->variant);
+  valve::ImuCalibration cal =
+      info != nullptr ? valve::default_calibration(info->variant) : valve::default_watchman_calibration();
   valve::ImuPose pose;
   valve::ConfigReader reader;
   for (std::size_t i = 0; i < config.feature_reports.size(); ++i) {
@@ -53,6 +57,7 @@ std::unique_ptr<ImuParser> make_valve_parser(std::string_view name, const Parser
   if (!config.config_json.empty() && !valve::apply_config_json(config.config_json, cal, pose, error)) {
     return nullptr;
   }
+  if (watchman != nullptr) return std::make_unique<valve::WatchmanParser>(*watchman, cal);
   return std::make_unique<valve::ImuReportParser>(info->variant, cal);
 }
 
