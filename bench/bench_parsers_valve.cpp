@@ -62,6 +62,13 @@ void BM_ParseReport_IndexHmd(benchmark::State& s) {
 void BM_ParseReport_IndexController(benchmark::State& s) {
   replay(s, "index-controller", "valve-index/index-controller-wired-28de-2300-ep81-report-0x20-imu.hex");
 }
+void BM_ParseReport_WatchmanIndexController(benchmark::State& s) {
+  replay(s, "watchman-index-controller",
+         "valve-index/watchman-28de-2102-index-controller-buttons-ep81-report-0x23-mid.hex");
+}
+void BM_ParseReport_WatchmanViveWand(benchmark::State& s) {
+  replay(s, "watchman-vive-wand", "valve-vive/watchman-28de-2101-vive-wand-ep81-report-0x24.hex");
+}
 void BM_ParseReport_JoyconLeft(benchmark::State& s) {
   replay(s, "joycon-left", "nintendo-joycon/left-uart-input-0x30-imu.hex");
 }
@@ -90,6 +97,8 @@ void BM_ParseReport_Hydra(benchmark::State& state) {
 BENCHMARK(BM_ParseReport_ViveHmd);
 BENCHMARK(BM_ParseReport_IndexHmd);
 BENCHMARK(BM_ParseReport_IndexController);
+BENCHMARK(BM_ParseReport_WatchmanIndexController);
+BENCHMARK(BM_ParseReport_WatchmanViveWand);
 BENCHMARK(BM_ParseReport_JoyconLeft);
 BENCHMARK(BM_ParseReport_JoyconRight);
 BENCHMARK(BM_ParseReport_Hydra);
