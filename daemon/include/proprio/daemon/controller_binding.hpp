@@ -5,10 +5,12 @@
 //     facing after the jump stays the head's). Its parser fills buttons and the trigger.
 //   Joy-Con (joycon-left/right): push the stick forward and hold; steer it to choose the
 //     facing; let it spring back to confirm. Its parser fills buttons and the stick.
-//   Index controller (index-controller): the same stick gesture. The wired 0x20 report
-//     carries only the IMU (the buttons come on EP 0x84, not decoded yet), so its parser
-//     fills no input and no teleport can come from it until that report is read.
-//   Vive wand: no decoded stream yet (watchman radio reports 0x23/0x24).
+//   Index controller over its radio receiver (watchman-index-controller): the same stick
+//     gesture; its parser fills the stick on axes[0..1] (drivers/valve/watchman.hpp). On the
+//     cable (index-controller) the 0x20 report carries only the IMU (the buttons come on
+//     EP 0x84, not decoded yet), so no teleport can come from it until that report is read.
+//   Vive wand (watchman-vive-wand): its parser fills the trackpad (axes[4..5]) and buttons,
+//     not a stick, so the default stick gesture never starts; no binding chosen for it yet.
 #pragma once
 
 #include <cstdint>
