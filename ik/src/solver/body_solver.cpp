@@ -406,8 +406,7 @@ bool BodySolver::Run(const BodyInput& in, BodyOutput& out) noexcept {
   tj.T_play_head = head_pose;
   tj.controller = *pads[th];
   tj.locomotion = &locomotion_;
-  locomotion_.teleported = false;  // also when the job does not validate (no aim pose)
-  tj.Run();
+  tj.Run();  // clears `teleported` even when it cannot run (no aim pose)
   out.locomotion = locomotion_;
 
   out.posture = posture_.state;

@@ -60,11 +60,13 @@ bool TeleportJob::Validate() const noexcept {
 }
 
 bool TeleportJob::Run() const noexcept {
+  // The one place the flag is cleared: every frame starts with no jump, also one that
+  // cannot run (no aim pose), so it is set in exactly the confirm frame.
+  if (locomotion != nullptr) locomotion->teleported = false;
   if (!Validate()) return false;
   Locomotion& loco = *locomotion;
   const Pose& T_world_play = loco.world_offset;
   const bool aiming = controller.teleport_pressed && aim_valid;
-  loco.teleported = false;
 
   if (!aiming) {
     // Release over a valid target: move the play space so the head's floor point lands on

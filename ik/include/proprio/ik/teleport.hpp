@@ -41,11 +41,14 @@ struct TeleportJob {
   Pose T_play_head{};          // for the confirm: the head's floor point lands on the target
   ControllerInput controller{};  // teleport_pressed = aiming; its release confirms
   // In/out: last frame's arc_active/target_valid/target detect the release; the offset
-  // accumulates; `teleported` is true only in the frame whose Run() moved the offset. Caller-owned, persists across frames (BodyOutput::locomotion).
+  // accumulates; `teleported` is true only in the frame whose Run() moved the offset (Run()
+  // owns it: it clears it first, every frame). Caller-owned, persists across frames
+  // (BodyOutput::locomotion).
   Locomotion* locomotion = nullptr;
 
   [[nodiscard]] bool Validate() const noexcept;
-  // Returns false (and leaves *locomotion unchanged) when the job does not validate.
+  // Returns false when the job does not validate; then *locomotion is unchanged but for
+  // `teleported`, cleared (no jump this frame).
   bool Run() const noexcept;
 };
 
