@@ -18,6 +18,7 @@
 
 #include "proprio/drivers/parser.hpp"
 #include "proprio/ik/body_io.hpp"
+#include "proprio/ik/teleport.hpp"
 
 namespace proprio::daemon {
 
@@ -37,11 +38,13 @@ struct ControllerBinding {
 [[nodiscard]] ControllerBinding BindingFor(std::string_view parser_name) noexcept;
 
 // Stick gesture thresholds: a push starts the aim when its forward (+y) part is at least 0.7
-// and at least its sideways part (so within +-45 deg of +y); the
-// aim holds while the stick stays deflected by the teleport's own dead zone (0.5, so the
-// last aiming frame still picks a facing) and ends when it springs back inside it.
+// and at least its sideways part (so within +-45 deg of +y); the aim holds while the stick
+// stays outside the teleport's own facing dead zone (TeleportParams::stick_dead_zone, the
+// one source: propriod runs the solver with the default TeleportParams), so the last aiming
+// frame still picks a facing, and ends when it springs back inside it.
 inline constexpr float kStickStart = 0.7f;
-inline constexpr float kStickHold = 0.5f;
+inline constexpr float kStickHold = ik::TeleportParams{}.stick_dead_zone;
+static_assert(kStickHold < kStickStart, "a push that starts the aim must also hold it");
 
 // One hand's input state -> the solver's ControllerInput. Keeps the gesture's state between
 // frames; no allocation.
