@@ -92,7 +92,6 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
   // mirror with the side, so a relaxed arm has none on either side and mirrored poses twist by
   // opposite angles (the unmirrored normal gave a relaxed right forearm ~90 deg, the left ~0).
   // Unwrapped against the last frame, so a roll through +-180 deg does not flip the forearm.
-  out.hand_twist_rad = 0.0f;
   out.forearm_twist_rad = 0.0f;
   if (!in.hand_valid) {
     has_twist_ = false;  // the head's orientation stands in for the hand's: no roll to read
@@ -110,10 +109,7 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
     has_twist_ = true;
   }
   // The hand's axis along the forearm (or a degenerate hinge): keep the last roll.
-  if (has_twist_) {
-    out.hand_twist_rad = last_twist_rad_;
-    out.forearm_twist_rad = p_.forearm_twist_share * last_twist_rad_;
-  }
+  if (has_twist_) out.forearm_twist_rad = p_.forearm_twist_share * last_twist_rad_;
   return true;
 }
 

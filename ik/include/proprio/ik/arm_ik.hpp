@@ -49,9 +49,9 @@ struct ArmOutput {
   glm::vec3 shoulder_m{0.0f};  // upper-arm root
   glm::vec3 elbow_m{0.0f};
   glm::vec3 wrist_m{0.0f};
-  // The hand's roll about the forearm (elbow -> wrist, right-handed, world) from the rest
-  // reference, and the forearm bone's share of it. 0 without a tracked hand.
-  float hand_twist_rad = 0.0f;
+  // The forearm bone's share of the hand's roll about the forearm (elbow -> wrist,
+  // right-handed, world) from the rest reference. 0 without a tracked hand. The hand bone
+  // itself takes the controller's orientation, roll included, so its twist is not output.
   float forearm_twist_rad = 0.0f;
   bool reached = false;
 };
