@@ -169,26 +169,27 @@ struct Runtime::Impl {
 
   SolverCommands* commands = nullptr;  // control socket's commands and recorder (hooks)
   // Per hand (left, right): the device's input binding and its hand offset follow the
-  // device in that role, chosen again whenever another device takes it (hotplug).
+  // device in that role, chosen again whenever another device takes it (hotplug). Both
+  // are functions of the device's parser name alone, so no per-hand model or name is kept:
+  // the identities say what each hand holds, and a start with no device (empty names) is
+  // what the mappers and the solver are built with (stick gesture, the config's offsets).
   std::array<ControllerInputMapper, 2> pads{};
-  std::array<std::string, 2> bound_names{};
-  bool hands_bound = false;
   bool clip_hands = false;  // a replayed clip tracks the wrists themselves: offsets stay
   ik::BodySolverConfig base_config;
 
   explicit Impl(const ik::BodySolverConfig& cfg) : solver(cfg), base_config(cfg) {}
 
-  // The device now in each hand role (name = its parser): its teleport gesture, and the
-  // offset from its tracked pose to the wrist (mirrored for the left hand). A device we
-  // know no shape of keeps the solver's default.
-  void bind_hands(const std::array<drivers::DeviceIdentity, 3>& ids) {
+  // Another device in a hand role (`was` -> `now`, by parser name): that hand's teleport
+  // gesture, and both hands' offsets from the tracked pose to the wrist (mirrored for the
+  // left hand). A device we know no shape of gets the solver's default.
+  void bind_hands(const std::array<drivers::DeviceIdentity, 3>& was,
+                  const std::array<drivers::DeviceIdentity, 3>& now) {
+    bool changed = false;
     std::array<ik::HandOffset, 2> offsets{base_config.left_hand, base_config.right_hand};
-    bool changed = !hands_bound;
     for (std::size_t h = 0; h < 2; ++h) {
-      const std::string& name = ids[h + 1].name;
-      if (name != bound_names[h]) {
+      const std::string& name = now[h + 1].name;
+      if (name != was[h + 1].name) {
         changed = true;
-        bound_names[h] = name;
         pads[h].bind(BindingFor(name));
       }
       if (const auto model = ik::ControllerModelFor(name)) {
@@ -196,7 +197,6 @@ struct Runtime::Impl {
         offsets[h] = h == 0 ? ik::Mirrored(right) : right;
       }
     }
-    hands_bound = true;
     if (changed && !clip_hands) solver.SetHandOffsets(offsets[0], offsets[1]);
   }
 
@@ -225,8 +225,9 @@ struct Runtime::Impl {
     std::int64_t source_frame = -1;
     if (hub && hub->topology_version() != seen_topology) {
       seen_topology = hub->topology_version();  // a role got another device: name it in the ring
+      const std::array<drivers::DeviceIdentity, 3> was = hub_identities;
       hub_identities = hub->identities();
-      bind_hands(hub_identities);
+      bind_hands(was, hub_identities);
       publish_topology();
     }
     std::int64_t newest_read_ns = 0;
@@ -437,7 +438,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
       }
       m.boxes[i] = &d.state;
     }
-    m.bind_hands({m.devices[0].identity, m.devices[1].identity, m.devices[2].identity});
+    m.bind_hands({}, {m.devices[0].identity, m.devices[1].identity, m.devices[2].identity});
   } else {
     // Real time: fake or real devices through the same hotplug manager and reader threads.
     DeviceHubOptions ho;
