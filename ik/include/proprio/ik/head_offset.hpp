@@ -21,7 +21,10 @@ enum class HeadsetOrigin : std::uint8_t {
   eye_midpoint,
   // A Lighthouse headset's tracking reference (what raw Lighthouse tracking solves for):
   // its config places the head (eye) frame behind the reference's origin, i.e. the
-  // origin sits this far in front of the eyes.
+  // origin sits this far in front of the eyes. propriod never selects these: its head pose
+  // is the eye centre whatever the headset (above), so an Index or Vive on it is
+  // eye_midpoint too. They are for a caller handing the solver a raw tracking-reference
+  // pose, and the calibration tests use them to show the stature stays right then.
   valve_index,  // config "head": position z = -0.01092 m, plus_z = -z  -> 1.09 cm
   htc_vive,     // config "trackref_from_head": translation z = -0.02163 m -> 2.16 cm
 };
