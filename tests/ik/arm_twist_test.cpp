@@ -4,6 +4,7 @@
 // ArmParams::forearm_twist_share of it, continuously along a roll sweep.
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -161,6 +162,42 @@ TEST_F(ArmTwist, RollThroughHalfATurnDoesNotFlipTheForearm) {
   EXPECT_LT(max_step, 1.0f * kDeg);
 }
 
+// Rolled to +260 deg, back, to -260 deg and back again (one solver, 1 deg a frame): the
+// roll is unwrapped through +-180 deg on the way out and again on the way back, so the
+// twist moves 0.5 deg a frame throughout, peaks at +-130 deg (share x 260) from the start
+// and returns exactly to it, not a turn x share away. 260, not 270: the relaxed start is a
+// few degrees off the rest reference, and past +-270 deg from it
+// (ArmParams::max_hand_roll_rad) the roll wraps on purpose.
+TEST_F(ArmTwist, RollTo260DegAndBackStaysUnwrappedAndReturns) {
+  constexpr int kPeakDeg = 260;
+  ASSERT_LT(static_cast<float>(kPeakDeg + 5) * kDeg, ArmParams{}.max_hand_roll_rad);
+  std::vector<int> sweep;
+  for (int d = 0; d < kPeakDeg; ++d) sweep.push_back(d);
+  for (int d = kPeakDeg; d > -kPeakDeg; --d) sweep.push_back(d);
+  for (int d = -kPeakDeg; d <= 0; ++d) sweep.push_back(d);
+  for (int side : {0, 1}) {
+    ArmSolver solver;
+    const ArmPose base = Relaxed(side);
+    const ArmOutput b = Solve(side, base);
+    const glm::vec3 fore = glm::normalize(b.wrist_m - b.elbow_m);
+    float first = 0.0f, last = 0.0f, max_step = 0.0f, high = -1e9f, low = 1e9f;
+    for (std::size_t i = 0; i < sweep.size(); ++i) {
+      ArmPose p = base;
+      p.hand = glm::angleAxis(static_cast<float>(sweep[i]) * kDeg, fore) * base.hand;
+      const float t = Solve(solver, side, p).forearm_twist_rad;
+      if (i == 0) first = t;
+      else max_step = std::max(max_step, std::fabs(t - last));
+      high = std::max(high, t);
+      low = std::min(low, t);
+      last = t;
+    }
+    EXPECT_LT(max_step, 1.0f * kDeg) << "side " << side << ": 1 deg of roll, 0.5 deg of twist per frame";
+    EXPECT_NEAR((high - first) / kDeg, 0.5f * kPeakDeg, 1.0f) << "side " << side;
+    EXPECT_NEAR((low - first) / kDeg, -0.5f * kPeakDeg, 1.0f) << "side " << side;
+    EXPECT_NEAR(last, first, 1e-3f) << "side " << side << ": back where it started, unwound";
+  }
+}
+
 TEST_F(ArmTwist, UntrackedHandHasNoTwist) {
   ArmPose p = Relaxed(1);
   p.hand = glm::angleAxis(1.0f, glm::vec3(0.0f, 0.0f, 1.0f));
@@ -221,6 +258,54 @@ TEST(ArmTwistSolver, RelaxedStanceHasNoForearmTwistAndRollsMirror) {
   const float right_r = BoneTwist(out, q_heading, Bone::rightLowerArm, Bone::rightHand);
   EXPECT_NEAR(left_r, -right_r, 2.0f * kDeg) << "mirrored rolls twist the forearms oppositely";
   EXPECT_GT(std::fabs(right_r - right), 10.0f * kDeg) << "and the roll does twist them";
+}
+
+// The same through the whole solver, on the rightLowerArm bone: the right controller rolled
+// about the direction the forearm leaves it, about the wrist (which stays put, as does the
+// elbow hint), 2 deg a frame at 90 Hz to +260 deg and back. The bone turns by about a degree
+// a frame, never by the ~180 deg (a turn x share) a wrapped roll would flip it, its twist
+// peaks near share x 260 deg (negative: the roll is about wrist -> elbow, the twist is signed
+// along elbow -> wrist), and it comes back to its start orientation.
+TEST(ArmTwistSolver, ForearmBoneFollowsARollTo260DegAndBackWithoutAFlip) {
+  BodySolverConfig cfg;
+  cfg.auto_tpose = false;
+  BodySolver solver(cfg);
+  const BodyDimensions& b = solver.dimensions();
+  const HandOffset right = OffsetFor(ControllerModel::oculus_touch);
+  const glm::vec3 axis = glm::normalize(right.forearm_in_device);
+  const glm::vec3 device0(0.2f, 0.50f * b.height_m, -0.15f);
+  BodyOutput out;
+  const auto run = [&](int f, float roll_rad) {
+    BodyInput in;
+    in.t_ns = 1'000'000'000 + static_cast<std::int64_t>(f) * 11'111'111;
+    in.head = {{glm::vec3(0.0f, b.head_joint_height_m + 0.09f, -0.08f), glm::quat(1, 0, 0, 0)}, true, false};
+    in.left_hand = {{glm::vec3(-0.2f, device0.y, device0.z), glm::quat(1, 0, 0, 0)}, true, false};
+    // Rolled about the wrist: device origin = wrist - R * wrist_in_device.
+    const glm::quat r = glm::angleAxis(roll_rad, axis);
+    in.right_hand = {{device0 + right.wrist_in_device_m - r * right.wrist_in_device_m, r}, true, false};
+    EXPECT_TRUE(solver.Run(in, out));
+    return out.joints_world[index(Bone::rightLowerArm)].orientation;
+  };
+  int f = 0;
+  for (; f < 30; ++f) run(f, 0.0f);
+  const glm::quat q_heading = HeadingRotation(solver.diagnostics().heading_rad);
+  const glm::quat start = out.joints_world[index(Bone::rightLowerArm)].orientation;
+  const float twist0 = BoneTwist(out, q_heading, Bone::rightLowerArm, Bone::rightHand);
+  glm::quat last = start;
+  float max_turn = 0.0f, peak = 0.0f;
+  std::vector<int> sweep;
+  for (int d = 2; d <= 260; d += 2) sweep.push_back(d);
+  for (int d = 258; d >= 0; d -= 2) sweep.push_back(d);
+  for (int d : sweep) {
+    const glm::quat q = run(f++, static_cast<float>(d) * kDeg);
+    max_turn = std::max(max_turn, 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(q, last)))));
+    last = q;
+    peak = std::min(peak, BoneTwist(out, q_heading, Bone::rightLowerArm, Bone::rightHand) - twist0);
+  }
+  EXPECT_LT(max_turn, 2.0f * kDeg) << max_turn / kDeg << " deg in one frame";
+  EXPECT_NEAR(peak / kDeg, -130.0f, 10.0f);
+  EXPECT_LT(2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(last, start)))), 0.5f * kDeg)
+      << "back at the start orientation, unwound";
 }
 
 }  // namespace
