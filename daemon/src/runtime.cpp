@@ -406,6 +406,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeOptions& options, std::str
     rig_options.seed = options.seed;
     rig_options.speed = options.deterministic ? 0.0 : options.speed;
     rig_options.left_psmove = options.left_psmove;
+    rig_options.spare_left = options.fake_spare_left;
     rig_options.controller_rate_hz = options.fake_controller_rate_hz;
     rig_options.controller_batched = options.fake_controller_batched;
     rig_options.buttons = options.fake_buttons;

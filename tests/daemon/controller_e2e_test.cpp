@@ -1,15 +1,19 @@
 // The controllers through the real daemon pipeline, in-process: a fake PS Move's Move button,
 // encoded in the Move's real 0x01 report and decoded by its parser, teleports the body (arc
 // in the ring while held, the world offset moved and TELEPORTED in exactly one frame after
-// the release); and an Index controller in the left hand gets the Index's hand offset,
-// mirrored, chosen from the device the hotplug layer put in that role.
+// the release); an Index controller in the left hand gets the Index's hand offset,
+// mirrored, chosen from the device the hotplug layer put in that role; and when hotplug puts
+// a PS Move in its place, that hand switches to the Move's offset and its button gesture.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <chrono>
+#include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -168,6 +172,87 @@ TEST(ControllerE2E, IndexControllerInTheLeftHandGetsTheMirroredIndexOffset) {
   // Not the solver's default (Touch).
   const ik::HandOffset touch_left = ik::Mirrored(ik::OffsetFor(ik::ControllerModel::oculus_touch));
   EXPECT_GT(glm::length(hand - ik::WristFromDevice(left_device, touch_left)), 0.01f);
+}
+
+// Hotplug swaps the model in the left hand: the Index controller there is pulled out and the
+// rig's spare, a PS Move, plugged in; it takes the free left role. The hand must change to
+// the Move's offset (mirrored) and to the Move's teleport binding: its Move button, held the
+// whole run, draws the arc only once the Move is bound (the Index's stick binding never
+// looks at buttons, and the Index in the left hand cannot teleport at all: its parser fills
+// no input). Either part left on the Index fails this test.
+TEST(ControllerE2E, HotplugSwapToAnotherModelSwitchesTheHandsOffsetAndBinding) {
+  proprio::daemon::RuntimeOptions o;
+  o.fake = true;  // real time, through the hotplug layer
+  o.scenario = "idle";
+  o.left_psmove = false;     // an Index controller in the left hand...
+  o.fake_spare_left = true;  // ...and a PS Move beside it, unplugged
+  o.rate_hz = 200.0;
+  o.shm.name = "proprio-swap-" + std::to_string(::getpid());
+  o.fake_buttons[1].holds.push_back({0, 3'600'000'000'000, proprio::drivers::sony::psmove::kButtonMove});
+  std::string error;
+  auto rt = proprio::daemon::Runtime::create(o, error);
+  ASSERT_TRUE(rt) << error;
+  std::atomic<bool> ready{false}, stop{false};
+  proprio::daemon::RuntimeHooks hooks;
+  hooks.on_ready = [&] { ready = true; };
+  std::thread loop([&] { rt->run(stop, hooks); });
+  struct Joiner {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Joiner() {
+      stop = true;
+      t.join();
+    }
+  } joiner{stop, loop};
+
+  const auto wait = [](const std::function<bool()>& pred, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (pred()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait([&] { return ready.load(); }, 20.0));
+  proprio_shm_reader* reader = nullptr;
+  ASSERT_EQ(proprio_shm_open(o.shm.name.c_str(), &reader, nullptr, 0), PROPRIO_SHM_OK);
+  struct Closer {
+    proprio_shm_reader* r;
+    ~Closer() { proprio_shm_close(r); }
+  } closer{reader};
+  proprio_shm_frame f{};
+  const auto left_tracked = [&] {
+    return proprio_shm_read_latest(reader, &f) == PROPRIO_SHM_OK &&
+           (f.devices[1].status & PROPRIO_SHM_DEV_CONNECTED) &&
+           (f.devices[1].status & PROPRIO_SHM_DEV_POSITION_TRACKED);
+  };
+  const ik::HandOffset index_left = ik::Mirrored(ik::OffsetFor(ik::ControllerModel::valve_index));
+  const ik::HandOffset move_left = ik::Mirrored(ik::OffsetFor(ik::ControllerModel::ps_move));
+  const auto hand_error = [&](const ik::HandOffset& offset) {
+    const Pose device = from_shm(f.devices[1].pose);
+    const glm::vec3 hand = from_shm(f.joints[ik::index(ik::Bone::leftHand)]).position_m;
+    return glm::length(hand - ik::WristFromDevice(device, offset));
+  };
+
+  // Before: the Index's offset, and no arc (nothing in the left hand can teleport).
+  ASSERT_TRUE(wait([&] { return rt->status().devices_running == 3; }, 20.0));
+  ASSERT_TRUE(wait(left_tracked, 20.0)) << "the left Index controller never streamed";
+  EXPECT_LT(hand_error(index_left), 2e-3f);
+  EXPECT_GT(hand_error(move_left), 0.01f) << "the two offsets must differ, else this says nothing";
+  EXPECT_FALSE(f.locomotion_flags & PROPRIO_SHM_LOCO_ARC_ACTIVE);
+
+  // The swap.
+  ASSERT_TRUE(rt->set_fake_plugged("left", false, error)) << error;
+  ASSERT_TRUE(wait([&] { return rt->status().devices_running == 2; }, 20.0)) << "the Index was not let go";
+  ASSERT_TRUE(rt->set_fake_plugged("spare", true, error)) << error;
+  const bool arc = wait([&] { return left_tracked() && (f.locomotion_flags & PROPRIO_SHM_LOCO_ARC_ACTIVE); }, 20.0);
+  ASSERT_TRUE(arc) << "the PS Move now in the left hand never drew an arc with its Move button: "
+                      "the hand kept the Index's binding";
+  EXPECT_LT(hand_error(move_left), 2e-3f) << "the PS Move's offset, mirrored";
+  EXPECT_GT(hand_error(index_left), 0.01f) << "not the Index's any more";
+  bool move_in_left = false;
+  for (const auto& d : rt->devices()) move_in_left = move_in_left || (d.name == "psmove-zcm1" && d.role == "left hand");
+  EXPECT_TRUE(move_in_left) << "the hub gave the spare PS Move the left hand";
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ using drivers::DeviceRole;
 namespace fake = drivers::fake;
 
 constexpr std::array<DeviceRole, kRoleCount> kRoles{DeviceRole::head, DeviceRole::left_hand, DeviceRole::right_hand};
-constexpr std::array<std::string_view, kRoleCount> kNames{"head", "left", "right"};
+constexpr std::array<std::string_view, kRoleCount + 1> kNames{"head", "left", "right", "spare"};
 
 // A session's view of a fake device it does not own.
 class BorrowedTransport final : public drivers::HidTransport {
@@ -31,6 +31,8 @@ class BorrowedTransport final : public drivers::HidTransport {
 
 FakeDevices::FakeDevices(const fake::FakeRig& rig) : rig_(rig) {
   for (std::size_t i = 0; i < kRoleCount; ++i) transports_[i] = rig_.open(kRoles[i]);
+  transports_[kRoleCount] = rig_.open_spare();
+  if (transports_[kRoleCount]) transports_[kRoleCount]->unplug();  // on the desk, not plugged in
 }
 
 const drivers::DeviceIdentity& FakeDevices::identity(std::size_t role) const { return transports_[role]->identity(); }
@@ -38,7 +40,7 @@ const drivers::DeviceIdentity& FakeDevices::identity(std::size_t role) const { r
 drivers::HotplugManager::TransportFactory FakeDevices::factory() {
   return [this](const drivers::DeviceIdentity& id, std::string& error) -> std::unique_ptr<drivers::HidTransport> {
     for (auto& t : transports_) {
-      if (t->identity().path != id.path) continue;
+      if (!t || t->identity().path != id.path) continue;
       if (!t->plugged()) {
         error = id.path + ": fake device is unplugged";
         return nullptr;
@@ -53,9 +55,9 @@ drivers::HotplugManager::TransportFactory FakeDevices::factory() {
 
 DevicePipelineConfig FakeDevices::pipeline_config(const drivers::DeviceIdentity& identity) const {
   DevicePipelineConfig pc;
-  for (std::size_t i = 0; i < kRoleCount; ++i) {
-    if (transports_[i]->identity().path != identity.path) continue;
-    const fake::FakeDeviceSpec* spec = rig_.device(kRoles[i]);
+  for (std::size_t i = 0; i < transports_.size(); ++i) {
+    if (!transports_[i] || transports_[i]->identity().path != identity.path) continue;
+    const fake::FakeDeviceSpec* spec = i < kRoleCount ? rig_.device(kRoles[i]) : rig_.spare();
     pc.T_device_imu = spec->model.T_device_imu;
     pc.use_magnetometer = spec->model.has_mag;
   }
@@ -64,12 +66,12 @@ DevicePipelineConfig FakeDevices::pipeline_config(const drivers::DeviceIdentity&
 }
 
 void FakeDevices::plug_all(DeviceHub& hub) const {
-  for (const auto& t : transports_) hub.post_add(t->identity(), t->identity().serial);
+  for (std::size_t i = 0; i < kRoleCount; ++i) hub.post_add(transports_[i]->identity(), transports_[i]->identity().serial);
 }
 
 bool FakeDevices::set_plugged(std::string_view device, bool plugged, DeviceHub& hub, std::string& error) {
-  for (std::size_t i = 0; i < kRoleCount; ++i) {
-    if (kNames[i] != device) continue;
+  for (std::size_t i = 0; i < transports_.size(); ++i) {
+    if (kNames[i] != device || !transports_[i]) continue;
     fake::FakeHidTransport& t = *transports_[i];
     if (plugged) {
       t.replug();
@@ -80,7 +82,8 @@ bool FakeDevices::set_plugged(std::string_view device, bool plugged, DeviceHub& 
     }
     return true;
   }
-  error = "unknown fake device '" + std::string(device) + "' (head, left, right)";
+  error = "unknown fake device '" + std::string(device) + "' (head, left, right" +
+          (transports_[kRoleCount] ? ", spare)" : "; spare only with a spare device)");
   return false;
 }
 

@@ -23,12 +23,15 @@ BodyPart part(DeviceRole role) {
                                           : BodyPart::head;
 }
 
+std::string fake_path(DeviceRole role) {
+  return "fake:" + std::string(role == DeviceRole::head ? "head" : role == DeviceRole::left_hand ? "left" : "right");
+}
+
 FakeDeviceSpec index_device(DeviceRole role, const ImuModel& model, std::string_view name, std::string_view product,
-                            std::string_view device_class, const std::string& serial) {
+                            std::string_view device_class, const std::string& serial,
+                            const std::string& path) {
   FakeDeviceSpec d;
-  d.identity = {std::string(name), std::string(product), 0x28de, 0x2300, Bus::usb, 0, serial,
-                "fake:" + std::string(role == DeviceRole::head ? "head" : role == DeviceRole::left_hand ? "left" : "right"),
-                role};
+  d.identity = {std::string(name), std::string(product), 0x28de, 0x2300, Bus::usb, 0, serial, path, role};
   d.capabilities = {model.rate_hz, model.acc.range(), model.gyr.range(), false, true, role != DeviceRole::head};
   d.model = model;
   d.parser_config.config_json = index_config_json(model, device_class, serial);
@@ -36,26 +39,38 @@ FakeDeviceSpec index_device(DeviceRole role, const ImuModel& model, std::string_
   return d;
 }
 
+FakeDeviceSpec psmove_left(const std::string& serial, const std::string& path) {
+  FakeDeviceSpec d;
+  d.model = psmove_zcm1_model();
+  d.identity = {"psmove-zcm1", "PlayStation Move ZCM1 (fake)", 0x054c, 0x03d5, Bus::bluetooth, -1,
+                serial, path, DeviceRole::left_hand};
+  d.capabilities = {d.model.rate_hz, d.model.acc.range(), d.model.gyr.range(), true, true, true};
+  d.parser_config.feature_reports = psmove_zcm1_calibration_blocks();
+  return d;
+}
+
 }  // namespace
 
 FakeRig::FakeRig(std::unique_ptr<MotionSource> motion, const FakeRigOptions& options)
     : motion_(std::move(motion)), options_(options) {
+  const std::string seed = std::to_string(options.seed);
   devices_[0] = index_device(DeviceRole::head, index_hmd_model(), "index-hmd", "Valve Index HMD (fake)", "hmd",
-                             "FAKE-HMD-" + std::to_string(options.seed));
+                             "FAKE-HMD-" + seed, fake_path(DeviceRole::head));
   ImuModel controller = index_controller_model();
   if (options.controller_rate_hz > 0.0) controller.rate_hz = static_cast<float>(options.controller_rate_hz);
   devices_[2] = index_device(DeviceRole::right_hand, controller, "index-controller",
-                             "Valve Index controller (fake)", "controller", "FAKE-RIGHT-" + std::to_string(options.seed));
-  if (options.left_psmove) {
-    FakeDeviceSpec& d = devices_[1];
-    d.model = psmove_zcm1_model();
-    d.identity = {"psmove-zcm1", "PlayStation Move ZCM1 (fake)", 0x054c, 0x03d5, Bus::bluetooth, -1,
-                  "fa:ce:00:00:00:" + std::to_string(options.seed % 100), "fake:left", DeviceRole::left_hand};
-    d.capabilities = {d.model.rate_hz, d.model.acc.range(), d.model.gyr.range(), true, true, true};
-    d.parser_config.feature_reports = psmove_zcm1_calibration_blocks();
-  } else {
-    devices_[1] = index_device(DeviceRole::left_hand, controller, "index-controller",
-                               "Valve Index controller (fake)", "controller", "FAKE-LEFT-" + std::to_string(options.seed));
+                             "Valve Index controller (fake)", "controller", "FAKE-RIGHT-" + seed,
+                             fake_path(DeviceRole::right_hand));
+  const auto index_left = [&](const std::string& serial, const std::string& path) {
+    return index_device(DeviceRole::left_hand, controller, "index-controller", "Valve Index controller (fake)",
+                        "controller", serial, path);
+  };
+  const std::string move_serial = "fa:ce:00:00:00:" + std::to_string(options.seed % 100);
+  devices_[1] = options.left_psmove ? psmove_left(move_serial, fake_path(DeviceRole::left_hand))
+                                    : index_left("FAKE-LEFT-" + seed, fake_path(DeviceRole::left_hand));
+  if (options.spare_left) {
+    spare_ = options.left_psmove ? index_left("FAKE-SPARE-" + seed, "fake:spare")
+                                 : psmove_left("fa:ce:00:00:01:" + std::to_string(options.seed % 100), "fake:spare");
   }
 }
 
@@ -64,11 +79,24 @@ const FakeDeviceSpec* FakeRig::device(DeviceRole role) const noexcept {
   return i < devices_.size() ? &devices_[i] : nullptr;
 }
 
+const FakeDeviceSpec* FakeRig::spare() const noexcept { return spare_ ? &*spare_ : nullptr; }
+
 std::unique_ptr<FakeHidTransport> FakeRig::open(DeviceRole role) const {
   const FakeDeviceSpec* d = device(role);
   if (d == nullptr) return nullptr;
+  return open_spec(*d, role, slot(role));
+}
+
+std::unique_ptr<FakeHidTransport> FakeRig::open_spare() const {
+  if (!spare_) return nullptr;
+  return open_spec(*spare_, DeviceRole::left_hand, 4);  // its own noise stream (3 is the tracking's)
+}
+
+std::unique_ptr<FakeHidTransport> FakeRig::open_spec(const FakeDeviceSpec& spec, DeviceRole role,
+                                                     std::uint64_t noise_stream) const {
+  const FakeDeviceSpec* d = &spec;
   StreamOptions so;
-  so.seed = options_.seed * kSeedMix + slot(role);
+  so.seed = options_.seed * kSeedMix + noise_stream;
   so.noise = options_.noise;
   so.stale_first_report = options_.stale_first_report;
   so.field = options_.field;

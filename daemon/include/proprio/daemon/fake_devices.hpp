@@ -2,7 +2,9 @@
 // as long as the daemon (like a device on the desk) and every session the hotplug manager
 // opens borrows it, so an unplug/replug continues the same report stream, and the start-up
 // sequence is replayed on each open. unplug()/replug() behave like pulling the cable: the
-// transport goes quiet at once and the hub gets the remove/add event udev would send.
+// transport goes quiet at once and the hub gets the remove/add event udev would send. The
+// rig's spare left-hand device (FakeRigOptions::spare_left), if any, starts unplugged: plug
+// it in as "spare" with the left one out and the hub gives it the left hand.
 #pragma once
 
 #include <array>
@@ -26,14 +28,15 @@ class FakeDevices {
   // Posts the three devices to the hub (at start).
   void plug_all(DeviceHub& hub) const;
 
-  // "head", "left" or "right". False with a one-line reason for another name.
+  // "head", "left", "right" or (with one) "spare". False with a one-line reason for another name.
   bool set_plugged(std::string_view device, bool plugged, DeviceHub& hub, std::string& error);
 
   [[nodiscard]] const drivers::DeviceIdentity& identity(std::size_t role) const;
 
  private:
   const drivers::fake::FakeRig& rig_;
-  std::array<std::unique_ptr<drivers::fake::FakeHidTransport>, kRoleCount> transports_;
+  // head, left, right, then the spare (null without one).
+  std::array<std::unique_ptr<drivers::fake::FakeHidTransport>, kRoleCount + 1> transports_;
 };
 
 }  // namespace proprio::daemon

@@ -37,6 +37,7 @@ struct RuntimeOptions {
   bool deterministic = false;     // motion-time stepping, as fast as possible, then exit
   double speed = 1.0;             // real-time factor of the fake motion
   bool left_psmove = true;        // left hand as PS Move ZCM1 (else a second Index controller)
+  bool fake_spare_left = false;   // plus an unplugged left controller of the other model ("spare")
   float user_height_m = 1.75f;     // also sizes the neck/arm models of untracked devices
   double fake_controller_rate_hz = 0.0;  // Index controllers' IMU rate (0: captured ~249 Hz)
   bool fake_controller_batched = false;  // a report every 2-3 samples, as the 1 kHz HMD (else 1 per sample)
@@ -118,7 +119,8 @@ class Runtime {
   // ring stays. No-op in deterministic runs.
   void reconfigure(double rate_hz, const DeviceFilter& devices);
 
-  // Fake mode only: pull out or plug back "head", "left" or "right" like a cable.
+  // Fake mode only: pull out or plug back "head", "left", "right" (or "spare", with
+  // fake_spare_left) like a cable.
   bool set_fake_plugged(std::string_view device, bool plugged, std::string& error);
 
  private:

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -23,6 +24,11 @@ struct FakeRigOptions {
   double speed = 1.0;   // real-time factor; 0 = as fast as possible
   bool noise = true;
   bool left_psmove = true;  // false: the left hand is a second Index controller
+  // A fourth device (FakeRig::spare()): a left-hand controller of the other model (an Index
+  // controller beside a left PS Move, a PS Move beside a left Index), at "fake:spare", for
+  // hotplug tests that put another model in the left hand. It follows the left hand's motion
+  // and presses the left device's buttons (buttons[1]).
+  bool spare_left = false;
   // IMU rate of the fake Index controllers, one report per sample; 0: the captured ~249 Hz.
   // 1000 makes a 3 x 1 kHz rig (with left_psmove = false) for the daemon's benchmark and soak.
   double controller_rate_hz = 0.0;
@@ -53,9 +59,13 @@ class FakeRig {
   // head, left_hand or right_hand; nullptr for other roles.
   [[nodiscard]] const FakeDeviceSpec* device(DeviceRole role) const noexcept;
 
+  // The spare left-hand device (FakeRigOptions::spare_left); nullptr without one.
+  [[nodiscard]] const FakeDeviceSpec* spare() const noexcept;
+
   // Opens a device: a transport streaming its reports from motion time 0, answering the
   // feature reports the real start-up reads (range report 0x01, config 0x10/0x11).
   [[nodiscard]] std::unique_ptr<FakeHidTransport> open(DeviceRole role) const;
+  [[nodiscard]] std::unique_ptr<FakeHidTransport> open_spare() const;
 
   // Tracking poses of the three devices at the n-th 90 Hz tick; false past the motion's end.
   // The noise is a function of (seed, n) only, so any call order gives the same poses.
@@ -64,7 +74,11 @@ class FakeRig {
  private:
   std::unique_ptr<MotionSource> motion_;
   FakeRigOptions options_;
+  [[nodiscard]] std::unique_ptr<FakeHidTransport> open_spec(const FakeDeviceSpec& d, DeviceRole role,
+                                                            std::uint64_t noise_stream) const;
+
   std::array<FakeDeviceSpec, 3> devices_;
+  std::optional<FakeDeviceSpec> spare_;
 };
 
 }  // namespace proprio::drivers::fake
