@@ -74,10 +74,66 @@ TEST(ArmSweep, NoElbowFlipAlongAHorizontalArc) {
     if (!first) max_jump = std::max(max_jump, glm::length(out.elbow_m - last_elbow));
     last_elbow = out.elbow_m;
     first = false;
-    EXPECT_NEAR(glm::length(out.elbow_m - out.shoulder_m), body.upper_arm_m, 1e-3f);
+    // Rigid away from full reach; within the soft IK's last soft_m the bones may stretch,
+    // by at most (reach + soft_m) / (reach - soft_m) (two_bone_ik.hpp), never shrink.
+    const float upper = glm::length(out.elbow_m - out.shoulder_m);
+    const float reach = body.upper_arm_m + body.forearm_m;
+    const float soft_m = ArmParams{}.soft_reach_share * reach;
+    if (glm::length(out.wrist_m - out.shoulder_m) < reach - soft_m) {
+      EXPECT_NEAR(upper, body.upper_arm_m, 1e-3f) << "step " << i;
+    } else {
+      EXPECT_GE(upper, body.upper_arm_m - 1e-3f) << "step " << i;
+      EXPECT_LE(upper, body.upper_arm_m * (reach + soft_m) / (reach - soft_m)) << "step " << i;
+    }
   }
   // 400 steps over ~0.4 m of hand travel: a flip would jump by ~2x the forearm length.
   EXPECT_LT(max_jump, 0.03f);
+}
+
+// A nearly straight arm whose forearm hint (from the hand's orientation) passes through the
+// shoulder-wrist line: the hint's bend plane turns half-way round between two frames, and the
+// elbow followed it (respond_normal: 2.5 cm in one frame at 30 fps). Now the hint fades into
+// the last frame's plane near the line, so the elbow travels over many frames instead.
+TEST(ArmSweep, StraightArmHintThroughTheLineTurnsTheElbowGradually) {
+  const BodyDimensions body = MakeBodyDimensions(1.75f, 1.55f);
+  for (float hand_pole_full_share : {0.0f, ArmParams{}.hand_pole_full_share}) {
+    ArmParams params;
+    params.hand_pole_full_share = hand_pole_full_share;
+    ArmSolver solver(params);
+    ArmInput in;
+    in.side = 1;
+    in.upper_chest_m = {0.0f, body.upper_chest_height_m, 0.0f};
+    in.body = &body;
+    ArmOutput out;
+    in.hand_valid = false;
+    ASSERT_TRUE(solver.Run(in, out));  // where the shoulder is
+    const glm::vec3 shoulder = out.shoulder_m;
+    const float reach = body.upper_arm_m + body.forearm_m;
+    // Forward and a little out, at 97 % of the reach.
+    const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 0.0f, -1.0f));
+    in.wrist_target_m = shoulder + axis * (0.97f * reach);
+    in.hand_valid = true;
+    const glm::vec3 side = glm::normalize(glm::cross(axis, glm::vec3(0.0f, 1.0f, 0.0f)));
+    float max_step = 0.0f, travel = 0.0f;
+    glm::vec3 last{0.0f}, first{0.0f};
+    // The forearm leaves the hand back along the arm, its sideways lean going from +0.3 to
+    // -0.3 over 60 frames (it crosses the line between frames 29 and 30).
+    for (int i = 0; i < 60; ++i) {
+      const float k = 0.3f - 0.6f * (static_cast<float>(i) + 0.5f) / 60.0f;
+      in.forearm_dir = glm::normalize(-axis + k * side);
+      ASSERT_TRUE(solver.Run(in, out));
+      if (i == 0) first = out.elbow_m;
+      else max_step = std::max(max_step, glm::length(out.elbow_m - last));
+      last = out.elbow_m;
+    }
+    travel = glm::length(last - first);
+    if (hand_pole_full_share == 0.0f) {
+      EXPECT_GT(max_step, 0.5f * travel) << "without the fade, most of the turn is one frame (what this guards)";
+    } else {
+      EXPECT_LT(max_step, 0.25f * travel) << "step " << max_step << " m of " << travel << " m";
+      EXPECT_GT(travel, 0.01f) << "the elbow still goes over to the hint's new side";
+    }
+  }
 }
 
 TEST(ArmSweep, NoFlipWhenThePoleLinesUpWithTheArm) {

@@ -43,5 +43,25 @@ TEST(Pelvis, BowPushesTheHipsBackAndKeepsTheTrunk) {
   EXPECT_NEAR(glm::length(in.neck_m - plain.pelvis_m), in.trunk_length_m, 2e-3f);
 }
 
+// The solver slides the support point from the feet to under the neck as the trunk rights
+// itself. With the bend direction taken from that point it swung round to the heading as the
+// point reached the neck (here: a crouched neck 6 cm to the side of the feet; the hips
+// jumped by the back shift, 4 cm, between blends of 0.999 and 1). From the feet it is
+// continuous.
+TEST(Pelvis, BendDirectionFromTheFeetIsContinuousAsTheSupportReachesTheNeck) {
+  const glm::vec3 neck{0.06f, 1.25f, 0.0f};
+  const auto at = [&](float blend, bool from_feet) {
+    PelvisInput in = Body(neck);
+    in.support_centre_m = glm::vec3(neck.x, 0.0f, neck.z) * blend;
+    if (from_feet) in.feet_centre_m = glm::vec3(0.0f);
+    return PlacePelvis(PelvisParams{}, in).pelvis_m;
+  };
+  EXPECT_LT(glm::length(at(0.999f, true) - at(1.0f, true)), 1e-3f);
+  EXPECT_GT(glm::length(at(0.999f, false) - at(1.0f, false)), 0.01f) << "the old reading jumps (what this guards)";
+  // Both readings agree when the support is the feet (up to the 5 mm of heading that keeps
+  // the direction defined with the neck over the feet: 5 deg here).
+  EXPECT_LT(glm::length(at(0.0f, true) - at(0.0f, false)), 0.01f);
+}
+
 }  // namespace
 }  // namespace proprio::ik

@@ -140,6 +140,74 @@ TEST(Jerk, StandingStepTouchesDownAtZeroVerticalSpeed) {
   EXPECT_LT(TouchdownSpeed(sc, 120, 2), 0.05f);
 }
 
+// A bow: the head goes 0.30 m forward and 0.15 m down over 1 s, holds, and comes back. The
+// trunk starts and stops bending (the upright share leaves 1 and reaches 0), the bend
+// direction is taken while the neck passes over the feet, and the hips follow the feet's
+// centre.
+void Bow(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
+  const float k = Ease(t, 0.5f, 1.5f) - Ease(t, 2.5f, 3.5f);
+  head = glm::vec3(0.0f, b.head_joint_height_m - 0.15f * k, -0.30f * k);
+  const float hand_dy = 0.48f * b.height_m - b.head_joint_height_m;
+  left = head + glm::vec3(-0.2f, hand_dy, 0.1f * k);
+  right = head + glm::vec3(0.2f, hand_dy, 0.1f * k);
+}
+
+// The pelvis's path through a bow. The clamped upright ramp, the bend direction that swung to
+// the heading as the support point reached the neck, and the hips following the feet made
+// velocity steps: x17.3 from 30 to 120 Hz here (8550 m/s^3 peak at 120 Hz). Two kinks remain
+// and are known: the trunk's pivot taking over at the straight-leg limit (the pelvis stops
+// rising in one frame) and the walker's upright share meeting the trunk's (a max): x9.3
+// (2640 m/s^3), above a C1 path's x8. Bound: x12, between the two.
+TEST(Jerk, BowPelvisHasNoVelocityStep) {
+  const Scenario sc{4.0f, &Bow};
+  const std::vector<Bone> hips{Bone::hips, Bone::spine};
+  const float at30 = PeakJerk(MarkerConfig(), sc, 30, hips, nullptr);
+  const float at120 = PeakJerk(MarkerConfig(), sc, 120, hips, nullptr);
+  EXPECT_LT(at120, 12.0f * at30) << "peak jerk " << at30 << " m/s^3 at 30 Hz, " << at120 << " at 120 Hz";
+}
+
+// Peak ankle height above its standing height over a run, and the number of steps.
+float PeakLift(const Scenario& sc, int* steps) {
+  BodySolver solver(MarkerConfig());
+  const BodyDimensions& b = solver.dimensions();
+  const int hz = 90;
+  const int frames = static_cast<int>(sc.duration_s * static_cast<float>(hz));
+  BodyOutput out;
+  float peak = 0.0f;
+  std::array<bool, 2> was{true, true};
+  for (int f = 0; f < frames; ++f) {
+    EXPECT_TRUE(solver.Run(ScenarioFrame(sc, b, f, hz), out));
+    for (std::size_t s = 0; s < 2; ++s) {
+      const float y = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m.y;
+      peak = std::max(peak, y - b.ankle_height_m);
+      const bool planted = solver.diagnostics().foot_planted[s];
+      if (was[s] && !planted) ++*steps;
+      was[s] = planted;
+    }
+  }
+  return peak;
+}
+
+// Sways of 0.30 m and 0.12 m to the right: each makes a step; the short one (its feet move a
+// few cm) lifts its foot much less than the long one (StepperParams::lift_full_distance_m;
+// with a fixed lift: 6.0 against 8.3 cm, the long one raised further by its heel lift).
+void SwaySmall(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
+  head = glm::vec3(0.12f * Ease(t, 1.0f, 1.8f), b.head_joint_height_m, 0.0f);
+  const float hand_dy = 0.48f * b.height_m - b.head_joint_height_m;
+  left = head + glm::vec3(-0.2f, hand_dy, 0.0f);
+  right = head + glm::vec3(0.2f, hand_dy, 0.0f);
+}
+
+TEST(Jerk, AShortStepLiftsLessThanALongOne) {
+  int long_steps = 0, short_steps = 0;
+  const float long_lift = PeakLift(Scenario{3.0f, &SwayRight}, &long_steps);
+  const float short_lift = PeakLift(Scenario{3.0f, &SwaySmall}, &short_steps);
+  ASSERT_GT(long_steps, 0);
+  ASSERT_GT(short_steps, 0) << "the small sway must still make a step";
+  EXPECT_GT(long_lift, 0.03f);
+  EXPECT_LT(short_lift, 0.6f * long_lift) << "short " << short_lift << " m, long " << long_lift << " m";
+}
+
 TEST(Jerk, ReachThroughFullExtensionElbowHasNoPop) {
   const Scenario sc{3.5f, &ReachForward};
   const std::vector<Bone> arm{Bone::rightLowerArm};

@@ -61,12 +61,20 @@ bool ArmSolver::Run(const ArmInput& in, ArmOutput& out) noexcept {
     const glm::vec3 elbow_hint = target + (in.forearm_dir + p_.elbow_back_share * back) * b.forearm_m;
     const glm::vec3 hint_off_line = Perp(elbow_hint - shoulder, axis);
     glm::vec3 hand_pole = SafeNormalize(hint_off_line, torso_pole);
-    if (has_normal_ && p_.hand_pole_full_share > 0.0f) {
+    if (has_hand_pole_ && p_.hand_pole_full_share > 0.0f) {
       const float m = std::clamp(glm::length(hint_off_line) / (p_.hand_pole_full_share * b.forearm_m), 0.0f, 1.0f);
-      const glm::vec3 last_pole = SafeNormalize(glm::cross(last_normal_, axis), hand_pole);
-      hand_pole = SafeNormalize(m * hand_pole + (1.0f - m) * last_pole, hand_pole);
+      // Turn from last frame's pole towards the hint's about the limb axis (both are
+      // perpendicular to it), by m of the angle between them: no sum of opposite poles
+      // passing through zero.
+      const glm::vec3 last_pole = SafeNormalize(Perp(last_hand_pole_, axis), hand_pole);
+      const float angle = std::atan2(glm::dot(glm::cross(last_pole, hand_pole), axis), glm::dot(last_pole, hand_pole));
+      hand_pole = glm::angleAxis(m * angle, axis) * last_pole;
     }
+    last_hand_pole_ = hand_pole;
+    has_hand_pole_ = true;
     pole = p_.hand_pole_weight * hand_pole + (1.0f - p_.hand_pole_weight) * torso_pole;
+  } else {
+    has_hand_pole_ = false;
   }
   TwoBoneInput ik;
   ik.root_m = shoulder;

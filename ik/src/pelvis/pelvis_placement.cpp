@@ -21,8 +21,8 @@ PelvisOutput PlacePelvis(const PelvisParams& p, const PelvisInput& in) noexcept 
   const glm::vec3 neck_xz = Flat(in.neck_m);
   const glm::vec3 support = Flat(in.support_centre_m);
   // The upper body leans towards the neck; the hips go the other way for balance.
-  // A little of the heading keeps the direction defined with the neck right over the feet.
-  const glm::vec3 dir = in.feet_centre_m ? SafeNormalize(neck_xz - Flat(*in.feet_centre_m) + fwd * 0.02f, fwd)
+  // 5 mm of the heading keeps the direction defined with the neck right over the feet.
+  const glm::vec3 dir = in.feet_centre_m ? SafeNormalize(neck_xz - Flat(*in.feet_centre_m) + fwd * 0.005f, fwd)
                                          : SafeNormalize(neck_xz - support, fwd);
   float back = p.crouch_back_shift;
   const float c = std::clamp(in.posture_confidence, 0.0f, 1.0f) * p.classifier_weight;

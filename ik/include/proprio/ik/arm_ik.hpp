@@ -16,8 +16,10 @@ struct ArmParams {
   float hand_pole_weight = 0.8f;   // trust in the hand's forearm direction
   // The forearm's elbow hint says nothing about the bend plane when it lies on the
   // shoulder-wrist line (a straight arm): its direction off the line can turn half-way round
-  // in one frame (the elbow swung 2.5 cm). Below this share of the forearm's length off the
-  // line, the hint fades into the last frame's bend plane instead.
+  // in one frame (respond_normal: the elbow moved 2.5 cm). Below this share of the forearm's
+  // length off the line, the hand's pole turns from last frame's towards the hint's by only
+  // that share of the angle between them: held near the line, never guessed, and a hint that
+  // stays put is met exactly.
   float hand_pole_full_share = 0.5f;
   float elbow_back_share = 0.2f;   // the hand's elbow hint moves back by this x forearm (torso frame)
   float reach_start = 0.85f;       // clavicle starts to follow beyond this share of reach
@@ -64,12 +66,15 @@ class ArmSolver {
   void Reset() noexcept {
     has_normal_ = false;
     has_twist_ = false;
+    has_hand_pole_ = false;
   }
 
  private:
   ArmParams p_;
   glm::vec3 last_normal_{0.0f};
   bool has_normal_ = false;
+  glm::vec3 last_hand_pole_{0.0f};  // the hand's pole direction last frame (hand_pole_full_share)
+  bool has_hand_pole_ = false;
   float last_twist_rad_ = 0.0f;  // last frame's unwrapped hand roll
   bool has_twist_ = false;
 };
