@@ -8,6 +8,7 @@
 
 #include "proprio/drivers/nintendo/joycon.hpp"
 #include "proprio/drivers/parser_factory.hpp"
+#include "report_stream.hpp"
 
 namespace pd = proprio::drivers;
 namespace pn = proprio::drivers::nintendo;
@@ -19,21 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                           pn::decode_imu_cal(input, cal) == pd::ParseError::none;
   for (pn::Side side : {pn::Side::left, pn::Side::right}) {
     pn::JoyconParser parser(side, calibrated ? cal : pn::ImuFactoryCal{});
-    pd::ParsedReport out;
-    std::int64_t last_t = INT64_MIN;
-    std::size_t at = 0;
-    while (at < input.size()) {
-      const std::size_t len = input[at++];
-      const auto report = input.subspan(at, len < input.size() - at ? len : input.size() - at);
-      at += report.size();
-      const pd::ParseError e = parser.parse(report, out);
-      if (e != pd::ParseError::none && out.count != 0) __builtin_trap();
-      if (out.count > 3) __builtin_trap();
-      for (std::size_t i = 0; i < out.count; ++i) {
-        if (out.samples[i].t_ns <= last_t) __builtin_trap();
-        last_t = out.samples[i].t_ns;
-      }
-    }
+    proprio::fuzz::ParseStream(input, parser, 3);
   }
   // The factory path with the input as a calibration report.
   pd::ParserConfig config;

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "proprio/drivers/parser_factory.hpp"
+#include "report_stream.hpp"
 #include "proprio/drivers/valve/valve_config.hpp"
 
 namespace pd = proprio::drivers;
@@ -19,21 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::string_view name : {"vive-hmd", "index-hmd", "index-controller"}) {
     auto parser = pd::make_parser(name, {}, error);
     if (!parser) __builtin_trap();
-    pd::ParsedReport out;
-    std::int64_t last_t = INT64_MIN;
-    std::size_t at = 0;
-    while (at < input.size()) {
-      const std::size_t len = input[at++];
-      const auto report = input.subspan(at, len < input.size() - at ? len : input.size() - at);
-      at += report.size();
-      const pd::ParseError e = parser->parse(report, out);
-      if (e != pd::ParseError::none && out.count != 0) __builtin_trap();
-      if (out.count > 3) __builtin_trap();
-      for (std::size_t i = 0; i < out.count; ++i) {
-        if (out.samples[i].t_ns <= last_t) __builtin_trap();
-        last_t = out.samples[i].t_ns;
-      }
-    }
+    proprio::fuzz::ParseStream(input, *parser, 3);
   }
   pv::ImuCalibration cal;
   pv::ImuPose pose;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "proprio/drivers/sony/psmove_layout.hpp"
+#include "proprio/drivers/valve/watchman.hpp"
 
 namespace proprio::daemon {
 
@@ -11,6 +12,11 @@ ControllerBinding BindingFor(std::string_view parser_name) noexcept {
   if (parser_name == "psmove-zcm1" || parser_name == "psmove-zcm2") {
     b.teleport = TeleportGesture::button;
     b.teleport_buttons = drivers::sony::psmove::kButtonMove;
+  }
+  if (parser_name == "watchman-vive-wand") {
+    b.teleport = TeleportGesture::button;
+    b.teleport_buttons = drivers::valve::kWatchmanThumbClick;  // the trackpad's click
+    b.stick_axis = 4;                                          // the trackpad as the facing stick
   }
   return b;  // Joy-Con, Index controller and the rest: the stick gesture
 }
@@ -26,7 +32,8 @@ ik::ControllerInput ControllerInputMapper::map(const drivers::InputState& input)
     aiming_ = false;  // a device that stops reporting input lets go
     return c;
   }
-  c.thumbstick = {input.axes[0], input.axes[1]};
+  const std::size_t k = binding_.stick_axis + 1u < input.axes.size() ? binding_.stick_axis : 0u;
+  c.thumbstick = {input.axes[k], input.axes[k + 1]};
   c.trigger = input.axes[2];
   switch (binding_.teleport) {
     case TeleportGesture::none:

@@ -4,6 +4,7 @@
 
 #include "proprio/daemon/controller_binding.hpp"
 #include "proprio/drivers/sony/psmove_layout.hpp"
+#include "proprio/drivers/valve/watchman.hpp"
 
 namespace {
 
@@ -11,6 +12,7 @@ using proprio::daemon::BindingFor;
 using proprio::daemon::ControllerInputMapper;
 using proprio::drivers::InputState;
 namespace mv = proprio::drivers::sony::psmove;
+namespace vv = proprio::drivers::valve;
 
 InputState input(std::uint32_t buttons, float x = 0.0f, float y = 0.0f) {
   InputState in;
@@ -44,6 +46,25 @@ TEST(ControllerBinding, StickForwardStartsHoldingDeflectedAimsCentredConfirms) {
     EXPECT_FALSE(m.map(input(0, 0.2f, 0.0f)).teleport_pressed) << name;   // sprung back: confirm
     EXPECT_FALSE(m.map(input(0, 0.8f, 0.0f)).teleport_pressed) << name;   // needs forward again
   }
+}
+
+// The Vive wand has a trackpad, no stick: its click (held) aims, the thumb's place on the pad
+// is the facing, and letting go jumps.
+TEST(ControllerBinding, ViveWandTeleportsWhileTheTrackpadIsPressed) {
+  ControllerInputMapper m;
+  m.bind(BindingFor("watchman-vive-wand"));
+  InputState pad = input(vv::kWatchmanTrackpadTouch);
+  pad.axes[4] = -0.6f;
+  pad.axes[5] = 0.3f;
+  const auto touched = m.map(pad);
+  EXPECT_FALSE(touched.teleport_pressed) << "a thumb resting on the pad does not aim";
+  EXPECT_FLOAT_EQ(touched.thumbstick.x, -0.6f) << "the trackpad is the facing stick";
+  EXPECT_FLOAT_EQ(touched.thumbstick.y, 0.3f);
+  pad.buttons |= vv::kWatchmanThumbClick;
+  EXPECT_TRUE(m.map(pad).teleport_pressed);
+  pad.buttons = vv::kWatchmanTrigger | vv::kWatchmanGripOrA;
+  EXPECT_FALSE(m.map(pad).teleport_pressed) << "other buttons do not aim";
+  EXPECT_FALSE(m.map(input(0, 0.1f, 0.9f)).teleport_pressed) << "and there is no stick gesture";
 }
 
 TEST(ControllerBinding, ADeviceWithoutInputLetsGo) {

@@ -87,6 +87,8 @@ TEST(HandOffsetFacts, MoveWristIsBehindTheGripNineCentimetresBelowTheSphere) {
 
 TEST(HandOffsetFacts, ParserNamesChooseTheModel) {
   EXPECT_EQ(ControllerModelFor("index-controller"), ControllerModel::valve_index);
+  EXPECT_EQ(ControllerModelFor("watchman-index-controller"), ControllerModel::valve_index);  // wireless
+  EXPECT_EQ(ControllerModelFor("watchman-vive-wand"), ControllerModel::vive_wand);
   EXPECT_EQ(ControllerModelFor("psmove-zcm1"), ControllerModel::ps_move);
   EXPECT_EQ(ControllerModelFor("psmove-zcm2"), ControllerModel::ps_move);
   EXPECT_EQ(ControllerModelFor("joycon-left"), ControllerModel::joycon);

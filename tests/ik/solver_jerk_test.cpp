@@ -68,13 +68,15 @@ float PeakJerk(const BodySolverConfig& cfg, const Scenario& sc, int hz, const st
   return peak;
 }
 
-// Stand 1 s, then sway 0.3 m to the right over 0.8 s (the feet must step), and stand.
-void SwayRight(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
-  head = glm::vec3(0.3f * Ease(t, 1.0f, 1.8f), b.head_joint_height_m, 0.0f);
+// Stand 1 s, then sway kCm cm to the right over 0.8 s (the feet must step), and stand.
+template <int kCm>
+void SwayRightBy(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
+  head = glm::vec3(0.01f * static_cast<float>(kCm) * Ease(t, 1.0f, 1.8f), b.head_joint_height_m, 0.0f);
   const float hand_dy = 0.48f * b.height_m - b.head_joint_height_m;
   left = head + glm::vec3(-0.2f, hand_dy, 0.0f);
   right = head + glm::vec3(0.2f, hand_dy, 0.0f);
 }
+constexpr auto SwayRight = &SwayRightBy<30>;
 
 // The right hand reaches forward and up, through and past full arm extension, and back.
 void ReachForward(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
@@ -91,7 +93,7 @@ void ReachForward(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& 
 // the knee pop on top of it (the plain two-bone IK: x22.9, 2741 m/s^3 peak at 30 Hz, now 910):
 // no worse than a velocity step, x16.
 TEST(Jerk, StandingStepKneesHaveNoPop) {
-  const Scenario sc{3.0f, &SwayRight};
+  const Scenario sc{3.0f, SwayRight};
   const std::vector<Bone> legs{Bone::leftLowerLeg, Bone::rightLowerLeg, Bone::leftFoot, Bone::rightFoot};
   int lifted = 0;
   const float at30 = PeakJerk(MarkerConfig(), sc, 30, legs, &lifted);
@@ -136,7 +138,7 @@ float TouchdownSpeed(const Scenario& sc, int hz, int window) {
 // pi x lift / swing and stopped dead on the floor, a velocity step per landing: 0.42 m/s over
 // the last 1/60 s before touchdown here at 120 Hz (now 0.03).
 TEST(Jerk, StandingStepTouchesDownAtZeroVerticalSpeed) {
-  const Scenario sc{3.0f, &SwayRight};
+  const Scenario sc{3.0f, SwayRight};
   EXPECT_LT(TouchdownSpeed(sc, 120, 2), 0.05f);
 }
 
@@ -191,17 +193,12 @@ float PeakLift(const Scenario& sc, int* steps) {
 // Sways of 0.30 m and 0.12 m to the right: each makes a step; the short one (its feet move a
 // few cm) lifts its foot much less than the long one (StepperParams::lift_full_distance_m;
 // with a fixed lift: 6.0 against 8.3 cm, the long one raised further by its heel lift).
-void SwaySmall(float t, const BodyDimensions& b, glm::vec3& head, glm::vec3& left, glm::vec3& right) {
-  head = glm::vec3(0.12f * Ease(t, 1.0f, 1.8f), b.head_joint_height_m, 0.0f);
-  const float hand_dy = 0.48f * b.height_m - b.head_joint_height_m;
-  left = head + glm::vec3(-0.2f, hand_dy, 0.0f);
-  right = head + glm::vec3(0.2f, hand_dy, 0.0f);
-}
+constexpr auto SwaySmall = &SwayRightBy<12>;
 
 TEST(Jerk, AShortStepLiftsLessThanALongOne) {
   int long_steps = 0, short_steps = 0;
-  const float long_lift = PeakLift(Scenario{3.0f, &SwayRight}, &long_steps);
-  const float short_lift = PeakLift(Scenario{3.0f, &SwaySmall}, &short_steps);
+  const float long_lift = PeakLift(Scenario{3.0f, SwayRight}, &long_steps);
+  const float short_lift = PeakLift(Scenario{3.0f, SwaySmall}, &short_steps);
   ASSERT_GT(long_steps, 0);
   ASSERT_GT(short_steps, 0) << "the small sway must still make a step";
   EXPECT_GT(long_lift, 0.03f);

@@ -75,10 +75,11 @@ HandOffset OffsetFor(ControllerModel model) noexcept {
 }
 
 std::optional<ControllerModel> ControllerModelFor(std::string_view parser_name) noexcept {
-  if (parser_name == "index-controller") return ControllerModel::valve_index;
+  if (parser_name == "index-controller" || parser_name == "watchman-index-controller") return ControllerModel::valve_index;
+  if (parser_name == "watchman-vive-wand") return ControllerModel::vive_wand;
   if (parser_name == "psmove-zcm1" || parser_name == "psmove-zcm2") return ControllerModel::ps_move;
   if (parser_name == "joycon-left" || parser_name == "joycon-right") return ControllerModel::joycon;
-  return std::nullopt;  // the Vive wand's watchman radio is not decoded yet: no parser name
+  return std::nullopt;  // not a hand controller (a headset, a gamepad)
 }
 
 HandOffset Mirrored(const HandOffset& r) noexcept {

@@ -9,8 +9,9 @@
 //     gesture; its parser fills the stick on axes[0..1] (drivers/valve/watchman.hpp). On the
 //     cable (index-controller) the 0x20 report carries only the IMU (the buttons come on
 //     EP 0x84, not decoded yet), so no teleport can come from it until that report is read.
-//   Vive wand (watchman-vive-wand): its parser fills the trackpad (axes[4..5]) and buttons,
-//     not a stick, so the default stick gesture never starts; no binding chosen for it yet.
+//   Vive wand (watchman-vive-wand): no stick; press the trackpad and hold to aim, with the
+//     thumb's place on it (axes[4..5]) as the facing after the jump, release to jump, as
+//     SteamVR's default wand binding teleports on the trackpad.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,7 @@ enum class TeleportGesture : std::uint8_t {
 struct ControllerBinding {
   TeleportGesture teleport = TeleportGesture::stick_forward;
   std::uint32_t teleport_buttons = 0;  // for `button`: any of these bits (parser layout)
+  std::uint8_t stick_axis = 0;  // the facing stick is axes[stick_axis], axes[stick_axis + 1]
 };
 
 // The binding for a device by its parser name (DeviceIdentity::name). A device we know no
