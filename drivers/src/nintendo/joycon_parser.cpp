@@ -2,15 +2,15 @@
 
 #include "proprio/drivers/nintendo/joycon.hpp"
 
+#include "../le.hpp"
+
 namespace proprio::drivers::nintendo {
 
 namespace {
 
 constexpr float kStandardGravity = 9.80665f;
 
-std::int16_t le16(const std::uint8_t* p) noexcept {
-  return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
-}
+using detail::le_i16;
 
 // 12-bit stick pair packed in 3 bytes: x = b0 | (b1 & 0xf) << 8, y = b1 >> 4 | b2 << 4.
 float stick_axis(int raw12) noexcept { return static_cast<float>(raw12 - 2048) / 2048.0f; }
@@ -21,10 +21,10 @@ ParseError decode_imu_cal(std::span<const std::uint8_t> b, ImuFactoryCal& cal) n
   if (b.size() < kImuCalSize) return ParseError::too_short;
   ImuFactoryCal c;
   for (std::size_t i = 0; i < 3; ++i) {
-    c.acc_origin[i] = le16(&b[2 * i]);
-    c.acc_coeff[i] = le16(&b[6 + 2 * i]);
-    c.gyro_origin[i] = le16(&b[12 + 2 * i]);
-    c.gyro_coeff[i] = le16(&b[18 + 2 * i]);
+    c.acc_origin[i] = le_i16(&b[2 * i]);
+    c.acc_coeff[i] = le_i16(&b[6 + 2 * i]);
+    c.gyro_origin[i] = le_i16(&b[12 + 2 * i]);
+    c.gyro_coeff[i] = le_i16(&b[18 + 2 * i]);
     if (c.acc_coeff[i] == c.acc_origin[i] || c.gyro_coeff[i] == c.gyro_origin[i]) return ParseError::bad_value;
   }
   cal = c;
@@ -99,8 +99,8 @@ ParseError JoyconParser::parse(std::span<const std::uint8_t> report, ParsedRepor
 
   for (std::size_t k = 0; k < kFramesPerReport; ++k) {
     const std::uint8_t* p = report.data() + kImuOffset + k * kFrameSize;
-    const glm::vec3 acc(le16(p), le16(p + 2), le16(p + 4));
-    const glm::vec3 gyr(le16(p + 6), le16(p + 8), le16(p + 10));
+    const glm::vec3 acc(le_i16(p), le_i16(p + 2), le_i16(p + 4));
+    const glm::vec3 gyr(le_i16(p + 6), le_i16(p + 8), le_i16(p + 10));
     ImuSample& s = out.samples[out.count++];
     s.seq = frame_;
     s.t_ns = static_cast<std::int64_t>(frame_) * kFramePeriodNs;

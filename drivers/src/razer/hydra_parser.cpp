@@ -2,13 +2,13 @@
 
 #include "proprio/drivers/razer/hydra.hpp"
 
+#include "../le.hpp"
+
 namespace proprio::drivers::razer {
 
 namespace {
 
-float le16f(const std::uint8_t* p) noexcept {
-  return static_cast<float>(static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8))));
-}
+float le16f(const std::uint8_t* p) noexcept { return static_cast<float>(detail::le_i16(p)); }
 
 HydraController read_controller(const std::uint8_t* p) noexcept {
   HydraController c;

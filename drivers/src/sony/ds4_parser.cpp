@@ -5,7 +5,7 @@
 
 namespace proprio::drivers::sony {
 
-using sony_detail::le_u16;
+using detail::le_u16;
 
 namespace {
 

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <numbers>
 
-#include "le.hpp"
+#include "../le.hpp"
 #include "proprio/drivers/sony/sony_crc.hpp"
 
 namespace proprio::drivers::sony {
@@ -28,7 +28,7 @@ ParseError decode_ds_calibration_fields(std::span<const std::uint8_t> report, Ca
   if (has_crc && !crc32_matches(kCrcSeedFeature, report)) return ParseError::bad_crc;
 
   const std::uint8_t* p = report.data();
-  auto at = [p](std::size_t offset) { return sony_detail::le_i16(p + offset); };
+  auto at = [p](std::size_t offset) { return detail::le_i16(p + offset); };
   DsCalibrationFields f;
   for (std::size_t axis = 0; axis < 3; ++axis) f.gyro_bias[axis] = at(1 + 2 * axis);
   if (kind == CalibrationReportKind::ds4_bt) {

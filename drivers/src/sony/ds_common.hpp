@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "le.hpp"
+#include "../le.hpp"
 #include "proprio/drivers/imu_sample.hpp"
 #include "proprio/drivers/sony/ds_calibration.hpp"
 
 namespace proprio::drivers::sony_detail {
+
+using detail::le_i16;
 
 // u8 stick (0..255, centre 128) to -1..1.
 [[nodiscard]] inline float stick_axis(std::uint8_t v) noexcept {

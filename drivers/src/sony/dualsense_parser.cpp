@@ -7,7 +7,7 @@
 
 namespace proprio::drivers::sony {
 
-using sony_detail::le_u32;
+using detail::le_u32;
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <numbers>
 
-#include "le.hpp"
+#include "../le.hpp"
 
 namespace proprio::drivers::sony {
 
@@ -19,12 +19,12 @@ constexpr std::array<std::uint8_t, 3> kZcm1Tags{0x00, 0x01, 0x82};
 constexpr std::array<std::uint8_t, 2> kZcm2Tags{0x00, 0x81};
 
 int zcm1_value(const std::uint8_t* blob, std::size_t offset) noexcept {
-  return static_cast<int>(sony_detail::le_u16(blob + offset)) - 0x8000;
+  return static_cast<int>(detail::le_u16(blob + offset)) - 0x8000;
 }
 int zcm2_value(const std::uint8_t* blob, std::size_t offset) noexcept {
-  return sony_detail::le_i16(blob + offset);
+  return detail::le_i16(blob + offset);
 }
-float le_f32(const std::uint8_t* p) noexcept { return std::bit_cast<float>(sony_detail::le_u32(p)); }
+float le_f32(const std::uint8_t* p) noexcept { return std::bit_cast<float>(detail::le_u32(p)); }
 
 bool set_accel_axis(PsMoveImuCalibration& c, std::size_t axis, int max, int min) noexcept {
   if (max <= min) return false;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "le.hpp"
+#include "../le.hpp"
 #include "proprio/drivers/sony/psmove_layout.hpp"
 #include "psmove_pack.hpp"
 
@@ -34,7 +34,7 @@ void put_vec(std::uint8_t* p, const glm::vec3& si, const std::array<float, 3>& s
              const std::array<float, 3>& bias) noexcept {
   for (int axis = 0; axis < 3; ++axis) {
     const auto i = static_cast<std::size_t>(axis);
-    sony_detail::put_le_u16(p + 2 * i, to_counts(si[axis], scale[i], bias[i]));
+    detail::put_le_u16(p + 2 * i, to_counts(si[axis], scale[i], bias[i]));
   }
 }
 
@@ -114,7 +114,7 @@ Zcm1Readings zcm1_readings(const PsMoveImuCalibration& c) noexcept {
 bool fits(double counts) noexcept { return counts >= -32768.0 && counts <= 32767.0; }
 
 void put_axis(std::uint8_t* blob, std::size_t vec_offset, std::size_t axis, double counts) noexcept {
-  sony_detail::put_le_u16(blob + vec_offset + 2 * axis, static_cast<std::uint16_t>(static_cast<int>(counts) + psmove::kZcm1ZeroOffset));
+  detail::put_le_u16(blob + vec_offset + 2 * axis, static_cast<std::uint16_t>(static_cast<int>(counts) + psmove::kZcm1ZeroOffset));
 }
 
 }  // namespace
@@ -141,7 +141,7 @@ bool PsMoveZcm1CalibrationEncodeJob::Run() const noexcept {
   // Build the 143-byte blob (layout: psmove_calibration.hpp), then cut it into blocks.
   std::array<std::uint8_t, kPsMoveZcm1BlobSize> blob{};
   // Every u16 field (4..105) starts at "0" = 0x8000, so the gyro biases read as zero.
-  for (std::size_t at = 4; at < 106; at += 2) sony_detail::put_le_u16(blob.data() + at, psmove::kZcm1ZeroOffset);
+  for (std::size_t at = 4; at < 106; at += 2) detail::put_le_u16(blob.data() + at, psmove::kZcm1ZeroOffset);
   const Zcm1Readings r = zcm1_readings(calibration);
   constexpr std::array<std::size_t, 3> kMax{22, 28, 4};
   constexpr std::array<std::size_t, 3> kMin{10, 34, 16};

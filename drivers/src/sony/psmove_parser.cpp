@@ -2,13 +2,13 @@
 
 #include <algorithm>
 
-#include "le.hpp"
+#include "../le.hpp"
 #include "psmove_pack.hpp"
 
 namespace proprio::drivers::sony {
 
-using sony_detail::le_i16;
-using sony_detail::le_u16;
+using detail::le_i16;
+using detail::le_u16;
 
 namespace {
 

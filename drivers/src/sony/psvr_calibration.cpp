@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "le.hpp"
+#include "../le.hpp"
 
 namespace proprio::drivers::sony {
 
@@ -12,7 +12,7 @@ glm::vec3 PsvrCalibration::vec3_at(std::size_t offset) const noexcept {
   if (offset > blob.size() || blob.size() - offset < 12) return glm::vec3{0.0f};
   glm::vec3 v{0.0f};
   for (int i = 0; i < 3; ++i)
-    v[i] = std::bit_cast<float>(sony_detail::le_u32(blob.data() + offset + 4 * static_cast<std::size_t>(i)));
+    v[i] = std::bit_cast<float>(detail::le_u32(blob.data() + offset + 4 * static_cast<std::size_t>(i)));
   return v;
 }
 

@@ -1,12 +1,12 @@
 #include "proprio/drivers/sony/psvr_parser.hpp"
 
-#include "le.hpp"
+#include "../le.hpp"
 
 namespace proprio::drivers::sony {
 
-using sony_detail::le_i16;
-using sony_detail::le_u16;
-using sony_detail::le_u32;
+using detail::le_i16;
+using detail::le_u16;
+using detail::le_u32;
 
 namespace {
 

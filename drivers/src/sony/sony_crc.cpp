@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "le.hpp"
+#include "../le.hpp"
 
 namespace proprio::drivers::sony {
 
@@ -39,8 +39,8 @@ std::uint32_t crc32_with_seed(std::uint8_t seed, std::span<const std::uint8_t> b
   const std::uint8_t* p = bytes.data();
   std::size_t n = bytes.size();
   while (n >= 8) {
-    const std::uint32_t lo = crc ^ sony_detail::le_u32(p);
-    const std::uint32_t hi = sony_detail::le_u32(p + 4);
+    const std::uint32_t lo = crc ^ detail::le_u32(p);
+    const std::uint32_t hi = detail::le_u32(p + 4);
     crc = kTables[7][lo & 0xFFu] ^ kTables[6][(lo >> 8) & 0xFFu] ^ kTables[5][(lo >> 16) & 0xFFu] ^
           kTables[4][lo >> 24] ^ kTables[3][hi & 0xFFu] ^ kTables[2][(hi >> 8) & 0xFFu] ^
           kTables[1][(hi >> 16) & 0xFFu] ^ kTables[0][hi >> 24];
@@ -54,7 +54,7 @@ std::uint32_t crc32_with_seed(std::uint8_t seed, std::span<const std::uint8_t> b
 bool crc32_matches(std::uint8_t seed, std::span<const std::uint8_t> report) noexcept {
   if (report.size() < 5) return false;
   const std::size_t body = report.size() - 4;
-  return crc32_with_seed(seed, report.first(body)) == sony_detail::le_u32(report.data() + body);
+  return crc32_with_seed(seed, report.first(body)) == detail::le_u32(report.data() + body);
 }
 
 void crc32_store(std::uint8_t seed, std::span<std::uint8_t> report) noexcept {

@@ -5,19 +5,16 @@
 
 #include "proprio/drivers/valve/valve_imu.hpp"
 
+#include "../le.hpp"
+
 namespace proprio::drivers::valve {
 
 namespace {
 
 constexpr float kStandardGravity = 9.80665f;
 
-std::int16_t le16(const std::uint8_t* p) noexcept {
-  return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
-}
-std::uint32_t le32(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
-}
+using detail::le_i16;
+using detail::le_u32;
 
 struct RawSlot {
   std::int16_t acc[3];
@@ -29,10 +26,10 @@ struct RawSlot {
 RawSlot read_slot(const std::uint8_t* p) noexcept {
   RawSlot s{};
   for (int i = 0; i < 3; ++i) {
-    s.acc[i] = le16(p + 2 * i);
-    s.gyr[i] = le16(p + 6 + 2 * i);
+    s.acc[i] = le_i16(p + 2 * i);
+    s.gyr[i] = le_i16(p + 6 + 2 * i);
   }
-  s.ticks = le32(p + 12);
+  s.ticks = le_u32(p + 12);
   s.seq = p[16];
   return s;
 }

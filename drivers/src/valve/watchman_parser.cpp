@@ -4,6 +4,8 @@
 
 #include "proprio/drivers/valve/watchman.hpp"
 
+#include "../le.hpp"
+
 namespace proprio::drivers::valve {
 
 namespace {
@@ -14,9 +16,7 @@ constexpr std::array<WatchmanVariant, 2> kWatchmanVariants{{
      WatchmanGeneration::second, true},
 }};
 
-std::int16_t le16(const std::uint8_t* p) noexcept {
-  return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
-}
+using detail::le_i16;
 
 float unit_axis(std::int16_t v) noexcept { return std::clamp(static_cast<float>(v) / 32767.0f, -1.0f, 1.0f); }
 
@@ -219,8 +219,8 @@ ParseError WatchmanParser::input_event(std::uint8_t flags, bool bit3_is_touch_fo
     }
     if ((flags & 0x02) != 0) {
       if (!c.need(4)) return ParseError::too_short;
-      const float x = unit_axis(le16(c.p + c.at));
-      const float y = unit_axis(le16(c.p + c.at + 2));
+      const float x = unit_axis(le_i16(c.p + c.at));
+      const float y = unit_axis(le_i16(c.p + c.at + 2));
       c.at += 4;
       // The Index stick and trackpad share this event; the touch bit says which one moved.
       const bool touched = (in.buttons & kWatchmanTrackpadTouch) != 0;
@@ -290,8 +290,8 @@ void WatchmanParser::add_imu(const std::uint8_t* p, std::uint16_t time16, State&
   sample.t_ns = ticks_to_ns(t, period) + s.epoch_offset_ns;
   s.last_t_ns = sample.t_ns;
   sample.seq = s.seq;
-  const glm::vec3 acc(le16(p + 1), le16(p + 3), le16(p + 5));
-  const glm::vec3 gyr(le16(p + 7), le16(p + 9), le16(p + 11));
+  const glm::vec3 acc(le_i16(p + 1), le_i16(p + 3), le_i16(p + 5));
+  const glm::vec3 gyr(le_i16(p + 7), le_i16(p + 9), le_i16(p + 11));
   sample.acc_mps2 = acc * acc_k_ - calibration_.acc_bias_mps2;
   sample.gyr_radps = gyr * gyr_k_ - calibration_.gyro_bias_radps;
   sample.mag_uT = glm::vec3(0.0f);

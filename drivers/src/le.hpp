@@ -1,10 +1,10 @@
-// Internal: little-endian field reads for the Sony parsers. Callers check the report size
+// Internal: little-endian field reads for every parser. Callers check the report size
 // before reading, so these take a raw pointer and do no bounds checks of their own.
 #pragma once
 
 #include <cstdint>
 
-namespace proprio::drivers::sony_detail {
+namespace proprio::drivers::detail {
 
 [[nodiscard]] inline std::uint16_t le_u16(const std::uint8_t* p) noexcept {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
@@ -21,4 +21,4 @@ inline void put_le_u16(std::uint8_t* p, std::uint16_t v) noexcept {
   p[1] = static_cast<std::uint8_t>(v >> 8);
 }
 
-}  // namespace proprio::drivers::sony_detail
+}  // namespace proprio::drivers::detail
