@@ -70,10 +70,7 @@ ImuCalibration default_calibration(Variant v) noexcept {
 }
 
 ImuReportParser::ImuReportParser(Variant variant, const ImuCalibration& calibration) noexcept
-    : variant_(variant), calibration_(calibration) {
-  acc_k_ = calibration_.acc_scale * (calibration_.acc_range_mps2 / 32768.0f);
-  gyr_k_ = calibration_.gyro_scale * (calibration_.gyro_range_radps / 32768.0f);
-}
+    : variant_(variant), calibration_(calibration), scaler_(calibration) {}
 
 void ImuReportParser::reset() noexcept {
   ticks_.reset();
@@ -178,10 +175,7 @@ ParseError ImuReportParser::parse(std::span<const std::uint8_t> report, ParsedRe
     sample.t_ns = ticks_to_ns(t[i], ticks.period()) + epoch_offset_ns;
     last_t_ns_ = sample.t_ns;
     sample.seq = seq64_;
-    sample.acc_mps2 = glm::vec3(s.acc[0], s.acc[1], s.acc[2]) * acc_k_ - calibration_.acc_bias_mps2;
-    sample.gyr_radps = glm::vec3(s.gyr[0], s.gyr[1], s.gyr[2]) * gyr_k_ - calibration_.gyro_bias_radps;
-    sample.mag_uT = glm::vec3(0.0f);
-    sample.has_mag = false;
+    scaler_.apply(glm::vec3(s.acc[0], s.acc[1], s.acc[2]), glm::vec3(s.gyr[0], s.gyr[1], s.gyr[2]), sample);
   }
   ticks_ = ticks;
   epoch_offset_ns_ = epoch_offset_ns;

@@ -58,10 +58,7 @@ struct WatchmanParser::Cursor {
 };
 
 WatchmanParser::WatchmanParser(const WatchmanVariant& variant, const ImuCalibration& calibration) noexcept
-    : variant_(variant), calibration_(calibration) {
-  acc_k_ = calibration_.acc_scale * (calibration_.acc_range_mps2 / 32768.0f);
-  gyr_k_ = calibration_.gyro_scale * (calibration_.gyro_range_radps / 32768.0f);
-}
+    : variant_(variant), calibration_(calibration), scaler_(calibration) {}
 
 void WatchmanParser::reset() noexcept { state_ = State{}; }
 
@@ -290,12 +287,8 @@ void WatchmanParser::add_imu(const std::uint8_t* p, std::uint16_t time16, State&
   sample.t_ns = ticks_to_ns(t, period) + s.epoch_offset_ns;
   s.last_t_ns = sample.t_ns;
   sample.seq = s.seq;
-  const glm::vec3 acc(le_i16(p + 1), le_i16(p + 3), le_i16(p + 5));
-  const glm::vec3 gyr(le_i16(p + 7), le_i16(p + 9), le_i16(p + 11));
-  sample.acc_mps2 = acc * acc_k_ - calibration_.acc_bias_mps2;
-  sample.gyr_radps = gyr * gyr_k_ - calibration_.gyro_bias_radps;
-  sample.mag_uT = glm::vec3(0.0f);
-  sample.has_mag = false;
+  scaler_.apply(glm::vec3(le_i16(p + 1), le_i16(p + 3), le_i16(p + 5)),
+                glm::vec3(le_i16(p + 7), le_i16(p + 9), le_i16(p + 11)), sample);
 }
 
 }  // namespace proprio::drivers::valve

@@ -43,6 +43,27 @@ struct ImuCalibration {
   glm::vec3 gyro_bias_radps{0.0f};
 };
 
+// The formula above with its per-axis factors (range / 32768 x scale) worked out once: the
+// wired 0x20 reports and the Watchman radio's IMU events share it.
+class ImuScaler {
+ public:
+  explicit ImuScaler(const ImuCalibration& cal) noexcept
+      : acc_k_(cal.acc_scale * (cal.acc_range_mps2 / 32768.0f)),
+        gyr_k_(cal.gyro_scale * (cal.gyro_range_radps / 32768.0f)),
+        acc_bias_mps2_(cal.acc_bias_mps2),
+        gyro_bias_radps_(cal.gyro_bias_radps) {}
+  // Raw counts (device axes, no flips) into `s`: acceleration, angular rate, no magnetometer.
+  void apply(const glm::vec3& acc_raw, const glm::vec3& gyr_raw, ImuSample& s) const noexcept {
+    s.acc_mps2 = acc_raw * acc_k_ - acc_bias_mps2_;
+    s.gyr_radps = gyr_raw * gyr_k_ - gyro_bias_radps_;
+    s.mag_uT = glm::vec3(0.0f);
+    s.has_mag = false;
+  }
+
+ private:
+  glm::vec3 acc_k_, gyr_k_, acc_bias_mps2_, gyro_bias_radps_;
+};
+
 // Facts per variant; the default ranges are used until a 0x01 range report is applied.
 struct VariantInfo {
   Variant variant;
@@ -91,8 +112,7 @@ class ImuReportParser final : public ImuParser {
  private:
   Variant variant_;
   ImuCalibration calibration_;
-  glm::vec3 acc_k_{0.0f};  // range / 32768 * scale, per axis
-  glm::vec3 gyr_k_{0.0f};
+  ImuScaler scaler_;
   TickUnwrapper ticks_{32, TickPeriod::from_hz(kTickHz)};
   std::int64_t epoch_offset_ns_ = 0;  // added to the tick time after a device clock restart
   std::int64_t last_t_ns_ = 0;

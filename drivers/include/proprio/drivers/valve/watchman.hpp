@@ -172,8 +172,7 @@ class WatchmanParser final : public ImuParser {
 
   WatchmanVariant variant_;
   ImuCalibration calibration_;
-  glm::vec3 acc_k_{0.0f};  // range / 32768 * scale, per axis
-  glm::vec3 gyr_k_{0.0f};
+  ImuScaler scaler_;
   State state_{};
 };
 
