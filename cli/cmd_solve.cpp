@@ -45,7 +45,7 @@ const NamedParam kParams[] = {
     PROPRIO_PARAM(stepper.swing_share_of_period), PROPRIO_PARAM(stepper.walk_lead_share_of_period),
     PROPRIO_PARAM(stepper.walk_max_heel_lift_m), PROPRIO_PARAM(stepper.bob_land_phase), PROPRIO_PARAM(stepper.bob_land_s),
     PROPRIO_PARAM(stepper.bob_lift_window_s), PROPRIO_PARAM(stepper.arm_clock_speed_mps), PROPRIO_PARAM(stepper.arm_clock_hold_s),
-    PROPRIO_PARAM(stepper.arm_min_swing_m), PROPRIO_PARAM(stepper.clock_rush_s),
+    PROPRIO_PARAM(stepper.arm_min_swing_m), PROPRIO_PARAM(stepper.clock_rush_s), PROPRIO_PARAM(stepper.sway_min_mps), PROPRIO_PARAM(stepper.sway_average_s),
     PROPRIO_PARAM(leg_soft_reach_share), PROPRIO_PARAM(arm.soft_reach_share),
 };
 #undef PROPRIO_PARAM
