@@ -26,6 +26,9 @@ struct TransportScript {
   std::map<std::uint8_t, std::vector<std::uint8_t>> feature_replies;  // by report id
   std::map<std::uint8_t, std::deque<std::vector<std::uint8_t>>> feature_sequences;  // popped first
   std::map<std::uint8_t, int> feature_stalls;  // fail this many GET/SETs of an id first
+  // Per id, a stall run before each answer: the front run stalls that many GET/SETs, then the
+  // next one answers and the run is popped (a captured "status=-32 (xN)" then a reply).
+  std::map<std::uint8_t, std::deque<int>> stall_runs;
   std::deque<std::vector<std::uint8_t>> inputs;  // read_input pops these; empty -> timeout
   bool disconnected = false;                     // every call returns disconnected
   int read_errors = 0;                           // this many reads fail with IoStatus::error
@@ -97,6 +100,14 @@ class ScriptedTransport final : public drivers::HidTransport {
     return {drivers::IoStatus::disconnected, 0};
   }
   bool stalled(std::uint8_t id) {
+    if (auto runs = script_->stall_runs.find(id); runs != script_->stall_runs.end() && !runs->second.empty()) {
+      if (runs->second.front() > 0) {
+        --runs->second.front();
+        error_ = "feature report stalled: Broken pipe (scripted)";
+        return true;
+      }
+      runs->second.pop_front();  // this request is answered
+    }
     auto it = script_->feature_stalls.find(id);
     if (it == script_->feature_stalls.end() || it->second <= 0) return false;
     --it->second;

@@ -105,7 +105,10 @@ TEST(DeviceTable, WatchmanReceiversDecodeTheirRadioReports) {
   EXPECT_EQ(wand->parser, "watchman-vive-wand");
   EXPECT_EQ(index->parser, "watchman-index-controller");
   EXPECT_TRUE(index->caps.has_inputs);
-  EXPECT_EQ(pd::find_protocol(index->parser)->startup.size(), 3u);
+  // Three radio commands, then range and config reads played in the background.
+  const auto& steps = pd::find_protocol(index->parser)->startup;
+  ASSERT_EQ(steps.size(), 6u);
+  for (std::size_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i].background, i >= 3) << i;
 }
 
 TEST(DeviceTable, KnownIdsIncludeNonStreamingFunctions) {

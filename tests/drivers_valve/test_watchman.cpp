@@ -466,13 +466,23 @@ TEST(Watchman, FactoryAndProtocol) {
     EXPECT_NEAR(watchman(*p).calibration().gyro_range_radps, 2000.0 * std::numbers::pi / 180.0, 1e-4);
     const pd::DeviceProtocol* proto = pd::find_protocol(name);
     ASSERT_NE(proto, nullptr);
-    ASSERT_EQ(proto->startup.size(), 3u);
-    for (const auto& step : proto->startup) {
-      EXPECT_EQ(step.kind, pd::ControlKind::send_feature);
-      EXPECT_EQ(step.bytes[0], 0xff);
+    // Three radio commands, then the range and config reads, which stall while the receiver
+    // fetches them over the radio: those are background steps, never waited for.
+    ASSERT_EQ(proto->startup.size(), 6u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(proto->startup[i].kind, pd::ControlKind::send_feature);
+      EXPECT_EQ(proto->startup[i].bytes[0], 0xff);
+      EXPECT_FALSE(proto->startup[i].background);
     }
     EXPECT_EQ(proto->startup[0].bytes[1], 0x96);
     EXPECT_EQ(proto->startup[1].bytes[1], 0x87);
+    const std::uint8_t reads[] = {0x01, 0x10, 0x11};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const pd::ControlStep& step = proto->startup[3 + i];
+      EXPECT_EQ(step.kind, pd::ControlKind::get_feature);
+      EXPECT_EQ(step.bytes[0], reads[i]);
+      EXPECT_TRUE(step.background);
+    }
   }
 }
 
@@ -481,6 +491,13 @@ TEST(WatchmanCaptures, StartupBytesAreTheCapturedOnes) {
   PROPRIO_REQUIRE_CAPTURE(hid_data(cap));
   const std::string text = proprio::test::read_text(hid_data(cap));
   for (const auto& step : pd::find_protocol("watchman-index-controller")->startup) {
+    if (step.kind != pd::ControlKind::send_feature) {
+      // The reads: GET_REPORT(feature) of the same id, as captured.
+      char value[8];
+      std::snprintf(value, sizeof value, "03%02x", step.bytes[0]);
+      EXPECT_NE(text.find(std::string("IN  bmRequestType=a1 bRequest=01 wValue=") + value), std::string::npos) << value;
+      continue;
+    }
     std::string hex;
     char b[4];
     for (std::uint8_t v : step.bytes) {

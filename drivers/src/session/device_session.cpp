@@ -35,7 +35,26 @@ std::string describe(const DeviceIdentity& id) {
   return s;
 }
 
+std::string seconds(std::int64_t ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", static_cast<double>(ns) * 1e-9);
+  return text;
+}
+
+constexpr std::int64_t kNsPerMs = 1'000'000;
+
 }  // namespace
+
+const char* to_string(BackgroundState state) noexcept {
+  switch (state) {
+    case BackgroundState::none: return "none";
+    case BackgroundState::running: return "running";
+    case BackgroundState::applied: return "applied";
+    case BackgroundState::refused: return "refused";
+    case BackgroundState::gave_up: return "gave up";
+  }
+  return "unknown";
+}
 
 const char* to_string(SessionState state) noexcept {
   switch (state) {
@@ -57,6 +76,9 @@ DeviceSession::DeviceSession(std::unique_ptr<HidTransport> transport, std::uniqu
   if (!deps_.sleep_ms) deps_.sleep_ms = &real_sleep_ms;
   if (!deps_.now_ns) deps_.now_ns = &monotonic_now_ns;
   options_.step_attempts = std::max(options_.step_attempts, 1);
+  options_.background_retry_initial_ms = std::max<std::uint32_t>(options_.background_retry_initial_ms, 1);
+  options_.background_retry_max_ms =
+      std::max(options_.background_retry_max_ms, options_.background_retry_initial_ms);
 }
 
 const ParseStats* DeviceSession::parser_stats() const noexcept { return parser_ ? &parser_->stats() : nullptr; }
@@ -70,6 +92,32 @@ void DeviceSession::fail(SessionState state, std::string reason) noexcept {
   reason_ = std::move(reason);
 }
 
+void DeviceSession::log(const std::string& line) const noexcept {
+  if (!deps_.log) return;
+  try {
+    deps_.log(line);
+  } catch (...) {
+    // A log that cannot take a line must not take the stream with it.
+  }
+}
+
+// One try of a request step; `reply` receives what a get_feature returned.
+IoResult DeviceSession::request_once(const ControlStep& step, std::vector<std::uint8_t>& reply) {
+  IoResult r;
+  switch (step.kind) {
+    case ControlKind::send_feature: r = requests().send_feature(step.bytes); break;
+    case ControlKind::write_output: r = requests().write_output(step.bytes); break;
+    case ControlKind::get_feature:
+      reply.assign(std::max<std::size_t>(step.bytes.size(), 1), 0);
+      reply[0] = step.bytes.empty() ? 0 : step.bytes[0];
+      r = requests().get_feature(reply);
+      if (r.status == IoStatus::ok) reply.resize(std::min(r.bytes, reply.size()));
+      break;
+    case ControlKind::wait_ms: break;
+  }
+  return r;
+}
+
 IoResult DeviceSession::attempt(const ControlStep& step, std::vector<std::uint8_t>& reply) {
   IoResult r;
   for (int attempt = 1; attempt <= options_.step_attempts; ++attempt) {
@@ -77,17 +125,7 @@ IoResult DeviceSession::attempt(const ControlStep& step, std::vector<std::uint8_
       ++stats_.step_retries;
       sleep(options_.retry_wait_ms);
     }
-    switch (step.kind) {
-      case ControlKind::send_feature: r = requests().send_feature(step.bytes); break;
-      case ControlKind::write_output: r = requests().write_output(step.bytes); break;
-      case ControlKind::get_feature:
-        reply.assign(std::max<std::size_t>(step.bytes.size(), 1), 0);
-        reply[0] = step.bytes.empty() ? 0 : step.bytes[0];
-        r = requests().get_feature(reply);
-        if (r.status == IoStatus::ok) reply.resize(std::min(r.bytes, reply.size()));
-        break;
-      case ControlKind::wait_ms: break;
-    }
+    r = request_once(step, reply);
     if (r.status == IoStatus::ok || r.status == IoStatus::disconnected) break;
   }
   return r;
@@ -163,11 +201,14 @@ bool DeviceSession::start(std::int64_t now_ns) {
     fail(SessionState::failed, describe(id) + ": proprio has no start-up sequence for '" + id.name + "'");
     return false;
   }
-  ParserConfig config;
+  config_ = ParserConfig{};
+  background_.state = BackgroundState::none;
+  ParserConfig& config = config_;
   const std::size_t n = protocol_->startup.size();
   const detail::InputReplies* replies = detail::find_input_replies(protocol_->name);
   for (std::size_t i = 0; i < n; ++i) {
     const ControlStep& step = protocol_->startup[i];
+    if (step.background) continue;  // played by pump() once streaming
     if (replies != nullptr && step.kind == ControlKind::wait_ms) {
       collect_replies(step.wait_ms, replies->reply_id, config);  // the wait, spent listening
       continue;
@@ -190,6 +231,119 @@ bool DeviceSession::start(std::int64_t now_ns) {
   state_ = SessionState::running;
   stats_.last_report_ns = now_ns;  // the stall timer starts now
   next_keepalive_ns_ = now_ns + static_cast<std::int64_t>(protocol_->keepalive_period_ms) * 1'000'000;
+  background_.started_ns = now_ns;
+  background_.deadline_ns = now_ns + static_cast<std::int64_t>(options_.background_budget_ms) * kNsPerMs;
+  background_.startup_reports = config_.feature_reports.size();
+  background_.stalls = 0;
+  next_background_step(now_ns, 0);
+  return true;
+}
+
+std::string DeviceSession::step_name(std::size_t index) const {
+  const ControlStep& step = protocol_->startup[index];
+  const std::string why = step.why.empty() ? std::string(kind_name(step.kind)) : std::string(step.why);
+  return "background step " + std::to_string(index + 1) + "/" + std::to_string(protocol_->startup.size()) + " '" +
+         why + "'";
+}
+
+// Makes the first background step at or after `from` the current one; past the last one,
+// hands everything read to the parser.
+void DeviceSession::next_background_step(std::int64_t now_ns, std::size_t from) {
+  const auto steps = protocol_->startup;
+  Background& b = background_;
+  std::size_t i = from;
+  while (i < steps.size() && !steps[i].background) ++i;
+  b.step = i;
+  b.replies = 0;
+  b.kept_reports = config_.feature_reports.size();
+  b.pause_ms = options_.background_retry_initial_ms;
+  b.next_ns = now_ns;
+  if (i < steps.size()) {
+    if (b.state == BackgroundState::none) b.reply.reserve(kMaxReportBytes);  // no allocation per request
+    b.state = BackgroundState::running;
+    return;
+  }
+  if (b.state != BackgroundState::running) return;  // the protocol has no background steps
+  std::string error;
+  const bool ok = parser_->reconfigure(config_, error);
+  b.state = ok ? BackgroundState::applied : BackgroundState::refused;
+  const std::string took = seconds(now_ns - b.started_ns) + ", " + std::to_string(b.stalls) + " stalled requests";
+  if (ok) {
+    log(describe(identity()) + ": background reads done (" + took + "); the decoder now applies them");
+  } else {
+    log(describe(identity()) + ": the decoder refused what the background reads returned (" + took + "): " + error +
+        "; streaming on with the start-up configuration");
+  }
+}
+
+// Ends the fetch without the current step: the replies of the steps before it still reach
+// the parser, so what did arrive (the range before a config that never came) is used.
+void DeviceSession::give_up_background(std::int64_t now_ns, const std::string& why) {
+  Background& b = background_;
+  b.state = BackgroundState::gave_up;
+  config_.feature_reports.resize(b.kept_reports);
+  std::string line = describe(identity()) + ": gave up on " + step_name(b.step) + " after " +
+                     seconds(now_ns - b.started_ns) + ": " + why + "; streaming on without it";
+  const std::size_t earlier = b.kept_reports - b.startup_reports;
+  if (earlier > 0) {
+    std::string error;
+    if (parser_->reconfigure(config_, error)) {
+      line += " (the " + std::to_string(earlier) + " replies before it are applied)";
+    } else {
+      line += ", with the start-up configuration (the replies before it were refused: " + error + ")";
+    }
+  } else {
+    line += ", with the start-up configuration";
+  }
+  log(line);
+}
+
+// One background request, when due. False when the device is gone (state disconnected).
+bool DeviceSession::background_step(std::int64_t now_ns) {
+  Background& b = background_;
+  if (now_ns >= b.deadline_ns) {
+    const char* detail = requests().last_error();
+    std::string why = std::to_string(b.stalls) + " stalled requests";
+    if (detail != nullptr && *detail != '\0') why += std::string(" (last: ") + detail + ")";
+    give_up_background(now_ns, why);
+    return true;
+  }
+  const ControlStep& step = protocol_->startup[b.step];
+  if (step.kind == ControlKind::wait_ms) {
+    next_background_step(now_ns, b.step + 1);
+    b.next_ns = now_ns + static_cast<std::int64_t>(step.wait_ms) * kNsPerMs;
+    return true;
+  }
+  ++stats_.background_requests;
+  const IoResult r = request_once(step, b.reply);
+  if (r.status == IoStatus::disconnected) {
+    fail(SessionState::disconnected, describe(identity()) + ": unplugged");
+    return false;
+  }
+  if (r.status != IoStatus::ok) {
+    // A stall: the device is still fetching. Ask again later, each time a little later.
+    ++stats_.background_stalls;
+    ++b.stalls;
+    b.next_ns = now_ns + static_cast<std::int64_t>(b.pause_ms) * kNsPerMs;
+    b.pause_ms = std::min(b.pause_ms * 2, options_.background_retry_max_ms);
+    return true;
+  }
+  b.pause_ms = options_.background_retry_initial_ms;
+  b.next_ns = now_ns;
+  if (step.kind == ControlKind::get_feature) {
+    config_.feature_reports.push_back(b.reply);
+    ++b.replies;
+    // Multi-reply reads: ask again until the length byte says the data ended.
+    const detail::RepeatedRead* repeat =
+        b.reply.empty() ? nullptr : detail::find_repeated_read(protocol_->name, b.reply[0]);
+    if (repeat != nullptr && b.reply.size() > repeat->length_byte && b.reply[repeat->length_byte] != 0) {
+      if (b.replies >= repeat->max_replies) {
+        give_up_background(now_ns, "did not end after " + std::to_string(b.replies) + " replies");
+      }
+      return true;
+    }
+  }
+  next_background_step(now_ns, b.step + 1);
   return true;
 }
 
@@ -220,6 +374,15 @@ bool DeviceSession::send_keepalive(std::int64_t now_ns) noexcept {
 SessionState DeviceSession::pump(std::int64_t now_ns, int timeout_ms, SampleSink& sink) noexcept {
   if (state_ != SessionState::running) return state_;
   if (!send_keepalive(now_ns)) return state_;
+  if (background_.state == BackgroundState::running && now_ns >= background_.next_ns) {
+    try {
+      if (!background_step(now_ns)) return state_;
+    } catch (...) {
+      // Out of memory while keeping replies: drop the fetch, never the stream.
+      background_.state = BackgroundState::gave_up;
+      log(describe(identity()) + ": background reads stopped: out of memory");
+    }
+  }
   const IoResult r = transport_->read_input(buffer_, timeout_ms);
   switch (r.status) {
     case IoStatus::ok: {

@@ -37,7 +37,11 @@ HotplugManager::HotplugManager(TransportFactory factory, SessionDeps session_dep
       session_deps_(std::move(session_deps)),
       options_(options),
       session_options_(session_options),
-      log_(std::move(log)) {}
+      log_(std::move(log)) {
+  // Sessions log what does not stop them (a background fetch given up) through the same
+  // line sink, from the thread that pumps them, unless the deps bring their own.
+  if (!session_deps_.log) session_deps_.log = log_;
+}
 
 void HotplugManager::log(const std::string& line) const {
   if (log_) log_(line);

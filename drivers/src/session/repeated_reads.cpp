@@ -11,6 +11,8 @@ constexpr std::array kRepeatedReads{
     RepeatedRead{"vive-hmd", 0x11, 1, 1024},
     RepeatedRead{"index-hmd", 0x11, 1, 1024},
     RepeatedRead{"index-controller", 0x11, 1, 1024},
+    RepeatedRead{"watchman-vive-wand", 0x11, 1, 1024},  // 33 chunks in the capture
+    RepeatedRead{"watchman-index-controller", 0x11, 1, 1024},  // 29
 };
 // 100 ms: the subcommand replies in the capture follow their request within a few 15 ms
 // report periods; hid-nintendo waits up to 1 s per reply, so a reply may still be missed

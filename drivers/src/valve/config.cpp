@@ -1,5 +1,7 @@
 #include <zlib.h>
 
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 #include "proprio/drivers/valve/valve_config.hpp"
@@ -89,6 +91,49 @@ bool apply_config_json(std::string_view text, ImuCalibration& cal, ImuPose& pose
     pose.has_trackref_from_imu = true;
   }
   return true;
+}
+
+namespace {
+std::string feature_error(std::size_t index, std::uint8_t id, const char* what) {
+  char prefix[64];
+  std::snprintf(prefix, sizeof prefix, "feature report %zu (id 0x%02x): ", index + 1, id);
+  return prefix + std::string(what);
+}
+}  // namespace
+
+bool apply_parser_config(const ParserConfig& config, ImuCalibration& cal, ImuPose& pose, std::string& error) {
+  ConfigReader reader;
+  for (std::size_t i = 0; i < config.feature_reports.size(); ++i) {
+    const auto& report = config.feature_reports[i];
+    const std::uint8_t id = report.empty() ? 0 : report[0];
+    ParseError e = ParseError::none;
+    if (report.empty()) {
+      e = ParseError::too_short;
+    } else if (id == kRangeReportId) {
+      e = apply_range_report(report, cal);
+    } else if (id == kConfigChunkReportId) {
+      const bool done = reader.complete();
+      e = reader.add_chunk(report);
+      if (e == ParseError::bad_value) {
+        // Say which rule the chunk broke: a config read late is only ever seen in a log line.
+        error = feature_error(i, id, done ? "config chunk after the end chunk (length 0)" : "config chunk length byte ");
+        if (!done) error += std::to_string(report[1]) + " is above " + std::to_string(kConfigChunkMaxPayload);
+        return false;
+      }
+    } else if (id != kConfigStartReportId) {
+      error = feature_error(i, id, "not a Valve calibration report (expected 0x01 range or 0x11 config chunks)");
+      return false;
+    }
+    if (e != ParseError::none) {
+      error = feature_error(i, id, to_string(e));
+      return false;
+    }
+  }
+  if (!reader.empty()) {
+    std::string text;
+    if (!reader.inflate(text, error) || !apply_config_json(text, cal, pose, error)) return false;
+  }
+  return config.config_json.empty() || apply_config_json(config.config_json, cal, pose, error);
 }
 
 ParseError ConfigReader::add_chunk(std::span<const std::uint8_t> report) {

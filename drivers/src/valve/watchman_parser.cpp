@@ -4,6 +4,8 @@
 
 #include "proprio/drivers/valve/watchman.hpp"
 
+#include "proprio/drivers/valve/valve_config.hpp"
+
 #include "../le.hpp"
 
 namespace proprio::drivers::valve {
@@ -61,6 +63,15 @@ WatchmanParser::WatchmanParser(const WatchmanVariant& variant, const ImuCalibrat
     : variant_(variant), calibration_(calibration), scaler_(calibration) {}
 
 void WatchmanParser::reset() noexcept { state_ = State{}; }
+
+bool WatchmanParser::reconfigure(const ParserConfig& config, std::string& error) {
+  ImuCalibration cal = default_watchman_calibration();
+  ImuPose pose;
+  if (!apply_parser_config(config, cal, pose, error)) return false;
+  calibration_ = cal;
+  scaler_ = ImuScaler(cal);
+  return true;
+}
 
 ParseError WatchmanParser::parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept {
   out.count = 0;

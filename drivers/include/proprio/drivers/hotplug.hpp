@@ -59,7 +59,8 @@ class HotplugManager {
       std::function<std::unique_ptr<HidTransport>(const DeviceIdentity& identity, std::string& error)>;
   using Log = std::function<void(std::string_view line)>;
 
-  // `session_deps` is copied into every session (tests inject protocol/parser/sleep there).
+  // `session_deps` is copied into every session (tests inject protocol/parser/sleep there);
+  // without a log of their own the sessions log through `log`, on the thread that pumps them.
   HotplugManager(TransportFactory factory, SessionDeps session_deps = {}, HotplugOptions options = {},
                  SessionOptions session_options = {}, Log log = {});
 

@@ -7,10 +7,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "proprio/drivers/imu_sample.hpp"
 
 namespace proprio::drivers {
+
+struct ParserConfig;  // parser_factory.hpp
 
 // Why a report was rejected. Every value has a one-line human explanation (to_string).
 enum class ParseError : std::uint8_t {
@@ -61,6 +64,16 @@ class ImuParser {
   virtual ParseError parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept = 0;
   virtual void reset() noexcept = 0;
   [[nodiscard]] virtual const ParseStats& stats() const noexcept = 0;
+  // Late configuration, for replies the session read after streaming began (background
+  // start-up steps, protocol.hpp): from the next report on, decode as a parser built with
+  // `config` would (make_parser), keeping the stream state (time, sequence, duplicates).
+  // False with a one-line `error`, and nothing changed, for a config the parser refuses;
+  // parsers that take no config once running keep this default.
+  virtual bool reconfigure(const ParserConfig& config, std::string& error) {
+    (void)config;
+    error = "this decoder takes no configuration once it is running";
+    return false;
+  }
 };
 
 }  // namespace proprio::drivers

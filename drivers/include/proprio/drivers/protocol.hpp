@@ -1,6 +1,10 @@
 // Start-up and keep-alive sequences as data: what must be sent to a device before it
 // streams IMU reports, and what must be re-sent to keep it streaming. A device session
 // (drivers/transport) plays these through a HidTransport; tests play them through the fake.
+// A start-up step marked `background` is not waited for: the session starts streaming
+// without it and plays it between reads afterwards (DeviceSession, device_session.hpp),
+// for reads a device answers only slowly (the Watchman receivers fetch their config over
+// the radio) and whose replies the parser can take late (ImuParser::reconfigure).
 #pragma once
 
 #include <cstdint>
@@ -21,6 +25,7 @@ struct ControlStep {
   std::span<const std::uint8_t> bytes{};
   std::uint32_t wait_ms = 0;
   std::string_view why;  // one line for logs: "enable IMU streaming (feature 0x04)"
+  bool background = false;  // run after streaming starts, between reads, after every other step
 };
 
 struct DeviceProtocol {

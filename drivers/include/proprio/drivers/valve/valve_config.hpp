@@ -17,6 +17,7 @@
 #include <glm/vec3.hpp>
 
 #include "proprio/drivers/parser.hpp"
+#include "proprio/drivers/parser_factory.hpp"
 #include "proprio/drivers/valve/valve_imu.hpp"
 
 namespace proprio::drivers::valve {
@@ -44,6 +45,14 @@ struct ImuPose {
 // Reads bias/scale into `cal` and the pose into `pose`; false with a one-line `error` for JSON
 // that does not parse or fields of the wrong shape. Missing fields keep their defaults.
 bool apply_config_json(std::string_view json, ImuCalibration& cal, ImuPose& pose, std::string& error);
+
+// A ParserConfig as every Valve parser reads it, onto `cal` (which holds the variant's defaults):
+// feature_reports: the 0x01 range reply and/or the 0x11 config chunk replies in read order (a
+// 0x10 reply is accepted and ignored), inflated and applied as the config; then config_json
+// (an already-inflated config, e.g. `proprio decode --config x.json`). False with a one-line
+// `error` naming the report at fault; `cal` and `pose` are then partly written, so callers pass
+// copies they can drop.
+bool apply_parser_config(const ParserConfig& config, ImuCalibration& cal, ImuPose& pose, std::string& error);
 
 // Collects 0x11 chunk replies in order and inflates them.
 class ConfigReader {

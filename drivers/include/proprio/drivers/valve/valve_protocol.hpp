@@ -39,19 +39,28 @@ inline constexpr std::array<ControlStep, 5> kStartupController{{
 }};
 
 // Watchman receivers (28de:2101 / 2102), before anything else (docs/devices.md): the 0xff
-// radio commands libsurvive sent in all three captures (*-control.txt), in its order. The
-// captured range (0x01) and config (0x10/0x11) reads stalled 8 to 264 times while the receiver
-// fetched them over the radio, more than the session's per-step tries ride out, so they are not
-// read here: the parser then uses the receivers' captured range reply 01 03 02 and no config.
+// radio commands libsurvive sent in all three captures (*-control.txt), in its order. Then the
+// range (0x01) and config (0x10, 0x11 chunks) reads, as background steps: in the captures they
+// stalled (EPIPE) 8 to 264 times while the receiver fetched the data over the radio, which no
+// blocking start-up should wait out. So the stream starts at once with the receivers' captured
+// range reply 01 03 02 and no bias/scale (default_watchman_calibration), and the session keeps
+// asking between reads, each stall retried after a bounded backoff, the whole fetch bounded in
+// time (SessionOptions::background_*); the replies then reach WatchmanParser::reconfigure. A
+// fetch that runs out of time, or a config the parser refuses, is logged in one line and the
+// stream goes on with the defaults.
 inline constexpr std::array<std::uint8_t, 19> kWatchmanRadioConfig{
     0xff, 0x96, 0x10, 0xbe, 0x5b, 0x32, 0x54, 0x11, 0xcf, 0x83, 0x75, 0x53, 0x8a, 0x08, 0x6a, 0x53, 0x58, 0xd0, 0xb1};
 inline constexpr std::array<std::uint8_t, 9> kWatchmanProtocolSwitch{0xff, 0x87, 0x06, 0x01, 0x00, 0x00, 0x02, 0x00, 0x00};
 inline constexpr std::array<std::uint8_t, 6> kWatchmanProtocolSwitch2{0xff, 0x87, 0x03, 0x00, 0x01, 0x00};
 
-inline constexpr std::array<ControlStep, 3> kStartupWatchman{{
+inline constexpr std::array<ControlStep, 6> kStartupWatchman{{
     {ControlKind::send_feature, kWatchmanRadioConfig, 0, "configure the radio (feature 0xff 0x96)"},
     {ControlKind::send_feature, kWatchmanProtocolSwitch, 0, "switch the radio protocol (feature 0xff 0x87 06)"},
     {ControlKind::send_feature, kWatchmanProtocolSwitch2, 0, "switch the radio protocol (feature 0xff 0x87 03)"},
+    {ControlKind::get_feature, kGetRange, 0, "read IMU ranges (feature 0x01)", true},
+    {ControlKind::get_feature, kGetConfigStart, 0, "start config read (feature 0x10)", true},
+    {ControlKind::get_feature, kGetConfigChunk, 0,
+     "read config chunk (feature 0x11; repeat until its length byte is 0)", true},
 }};
 
 inline constexpr std::array<DeviceProtocol, 5> kProtocols{{

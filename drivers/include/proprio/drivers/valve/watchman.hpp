@@ -133,6 +133,11 @@ class WatchmanParser final : public ImuParser {
   ParseError parse(std::span<const std::uint8_t> report, ParsedReport& out) noexcept override;
   void reset() noexcept override;
   [[nodiscard]] const ParseStats& stats() const noexcept override { return state_.stats; }
+  // The receiver's range reply and config, read in the background after streaming began
+  // (valve_protocol.hpp kStartupWatchman): the calibration becomes default_watchman_calibration()
+  // with `config` applied as make_parser applies it (valve_config.hpp apply_parser_config); the
+  // stream state is kept. A refused config changes nothing.
+  bool reconfigure(const ParserConfig& config, std::string& error) override;
 
   [[nodiscard]] const WatchmanVariant& variant() const noexcept { return variant_; }
   [[nodiscard]] const ImuCalibration& calibration() const noexcept { return calibration_; }
