@@ -1,7 +1,7 @@
 // The full-body solver: headset + two controllers -> 22 VRM bones, posture, calibration.
 // Order per frame: device offsets -> T-pose check -> heading -> posture -> pelvis ->
-// spine (FABRIK) -> arms -> feet (stepper) -> legs. All state lives in the solver; Run()
-// allocates nothing and throws nothing.
+// spine (FABRIK) -> arms -> feet (stepper) -> legs -> teleport, one private member function
+// each. All state lives in the solver; Run() allocates nothing and throws nothing.
 #pragma once
 
 #include <array>
@@ -104,6 +104,37 @@ class BodySolver {
 
  private:
   void ApplyProfile(std::int64_t t_ns) noexcept;
+
+  // Run()'s stages, in order (body_solver.cpp). A stage's inputs and outputs are its
+  // arguments and result: small structs of this frame's values, on Run()'s stack. What a
+  // stage keeps for the next frame is in the members below.
+  struct Tracked;  // 1: head joint, wrists, forearms, hand orientations
+  struct Trunk;    // the neck and the trunk's length
+  struct Facing;   // 3: the pelvis heading and its frame
+  struct Footing;  // where last frame's feet hold the body up
+  struct Steps;    // 8: the stepper's feet and the femur heads
+  struct Legs;     // 9: hip, knee, ankle, toes per side
+  using SpinePoints = std::array<glm::vec3, 5>;  // 6: hips, spine, chest, upperChest, neck
+  [[nodiscard]] Tracked ApplyDeviceOffsets(const BodyInput& in) const noexcept;
+  void CalibrateOnTPose(std::int64_t t_ns, const Tracked& t) noexcept;
+  [[nodiscard]] Trunk HangNeck(const Tracked& t) const noexcept;
+  [[nodiscard]] Facing EstimateHeading(std::int64_t t_ns, const Tracked& t, const Trunk& k) noexcept;
+  [[nodiscard]] Footing LastFooting(const Trunk& k, const Facing& f, float scale) const noexcept;
+  void ClassifyPosture(std::int64_t t_ns, const Tracked& t, const Facing& f, const Footing& g) noexcept;
+  [[nodiscard]] float Uprightness(const Trunk& k, float scale) const noexcept;
+  [[nodiscard]] glm::vec3 StandingSway(std::int64_t t_ns, const Trunk& k, float scale) noexcept;
+  [[nodiscard]] PelvisOutput SolvePelvis(std::int64_t t_ns, const Trunk& k, const Facing& f, const Footing& g,
+                                         float upright, const glm::vec3& hips_xz) noexcept;
+  [[nodiscard]] SpinePoints SolveSpine(const Trunk& k, const Facing& f, const PelvisOutput& po) const noexcept;
+  [[nodiscard]] std::array<ArmOutput, 2> SolveArms(const Tracked& t, const Facing& f,
+                                                   const SpinePoints& spine_m) noexcept;
+  [[nodiscard]] Steps StepFeet(const BodyInput& in, const Tracked& t, const Trunk& k, const Facing& f,
+                               const Footing& g, float scale, float upright, const glm::vec3& pelvis,
+                               const glm::quat& q_pelvis) noexcept;
+  [[nodiscard]] Legs SolveLegs(const Facing& f, const Steps& st) const noexcept;
+  static void WriteJoints(const Tracked& t, const Facing& f, const PelvisOutput& po, const SpinePoints& spine_m,
+                          const std::array<ArmOutput, 2>& arm, const Legs& legs, BodyOutput& out) noexcept;
+  void Teleport(const BodyInput& in, const Tracked& t, BodyOutput& out) noexcept;
 
   BodySolverConfig cfg_;
   BodyProfile profile_{};
