@@ -30,7 +30,9 @@ struct FootTrack {
   bool was_planted = false;
   float max_slide_m = 0.0f;
   int steps = 0;
+  int planted_frames = 0;  // so "no steps, no slide" cannot come from a foot never planted
   void Update(bool planted, const glm::vec3& ankle) {
+    planted_frames += planted ? 1 : 0;
     if (planted && was_planted) {
       max_slide_m = std::max(max_slide_m, glm::length(glm::vec2(ankle.x - planted_at.x, ankle.z - planted_at.z)));
     } else if (planted) {
@@ -63,6 +65,7 @@ TEST(Feet, SwayAndCrouchKeepFeetPlanted) {
     max_knee_flex_proxy = std::max(max_knee_flex_proxy, (b.thigh_m + b.shin_m) - glm::length(hip - ankle));
   }
   for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(track[s].planted_frames, 900) << "side " << s << ": planted on every frame";
     EXPECT_EQ(track[s].steps, 0) << "side " << s;
     EXPECT_LT(track[s].max_slide_m, 1e-5f) << "side " << s;
   }
@@ -201,6 +204,7 @@ TEST(Feet, WalkWithoutHeadBobNeverLiftsBothFeet) {
       break;
     }
     ASSERT_TRUE(stepper.Run(in, out));
+    EXPECT_TRUE(out.planted[0] || out.planted[1]) << "frame " << f << ": both feet in the air";
     if (swinging < 0 && tw > 0.5f && out.planted[0] != out.planted[1]) swinging = out.planted[0] ? 1 : 0;
   }
   EXPECT_TRUE(checked) << "the walk never had a swing past half-way";
@@ -371,6 +375,7 @@ TEST(Feet, LateSwingLandsAtTheHeadMinimum) {
   float slide_m = 1.0f, slide_off_m = 1.0f;
   const float longest_s = LongestBobSwing(slow, &slide_m);
   const float longest_off_s = LongestBobSwing(off, &slide_off_m);
+  EXPECT_GT(longest_s, 0.0f) << "the walker steps (no swing at all would pass the bound below)";
   EXPECT_LT(longest_s, 0.55f + 0.09f) << "a late swing is set down soon after the next minimum";
   EXPECT_GT(longest_off_s, 0.66f) << "without the rule the swing runs its full 0.675 s (the contrast)";
   EXPECT_LT(slide_m, 1e-5f) << "landing early still lands on the spot: no slide";
