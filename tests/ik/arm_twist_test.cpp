@@ -151,15 +151,18 @@ TEST_F(ArmTwist, RollThroughHalfATurnDoesNotFlipTheForearm) {
   const ArmPose base = Relaxed(1);
   const ArmOutput b = Solve(1, base);
   const glm::vec3 fore = glm::normalize(b.wrist_m - b.elbow_m);
-  float last = 0.0f, max_step = 0.0f;
+  float first = 0.0f, last = 0.0f, max_step = 0.0f;
   for (int deg = 150; deg <= 210; ++deg) {
     ArmPose p = base;
     p.hand = glm::angleAxis(static_cast<float>(deg) * kDeg, fore) * base.hand;
     const float t = Solve(solver, 1, p).forearm_twist_rad;
-    if (deg > 150) max_step = std::max(max_step, std::fabs(t - last));
+    if (deg == 150) first = t;
+    else max_step = std::max(max_step, std::fabs(t - last));
     last = t;
   }
   EXPECT_LT(max_step, 1.0f * kDeg);
+  // A twist stuck at one value has no steps either: it must go on turning through 180 deg.
+  EXPECT_NEAR((last - first) / kDeg, 0.5f * 60.0f, 1.0f);
 }
 
 // Rolled to +260 deg, back, to -260 deg and back again (one solver, 1 deg a frame): the

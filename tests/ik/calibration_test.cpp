@@ -1,6 +1,7 @@
 // T-pose calibration on synthetic users of 1.5 m and 2.0 m with short and long arms: the
 // pose is detected after ~1 s held still, height and span come out right, the arms scale
-// equally, the recalibration is reported, profiles persist and manual values override.
+// equally, the recalibration is reported and manual values override. (Saving and loading a
+// profile is tested in tests/daemon_control/profile_file_test.cpp, not here.)
 // The BodySolver-level cases use the default configuration and place the headset where a
 // real one is on such a user (eyes at the anthropometric eye height, the device's origin in
 // front of them), not at the head joint.

@@ -73,6 +73,7 @@ TEST(TwoBoneIk, DegenerateInputStaysFinite) {
   EXPECT_TRUE(std::isfinite(out.middle_m.x + out.middle_m.y + out.middle_m.z));
   in.target_m = {NAN, 0.0f, 0.0f};
   out = SolveTwoBone(in);
+  EXPECT_TRUE(std::isfinite(out.middle_m.x + out.middle_m.y + out.middle_m.z));
   EXPECT_TRUE(std::isfinite(out.end_m.x + out.end_m.y + out.end_m.z));
   EXPECT_FALSE(out.reached);
 }

@@ -49,6 +49,8 @@ TEST(PostureClassifier, PaperExactIgnoresSidewaysAsPrintedSensibleDoesNot) {
   EXPECT_EQ(a.state, Posture::crouch);
   EXPECT_EQ(b.state, Posture::crouch);
   EXPECT_GE(a.confidence, 0.5f);
+  EXPECT_LE(a.confidence, 1.0f);
+  EXPECT_GE(b.confidence, 0.5f);
   EXPECT_LE(b.confidence, 1.0f);
 }
 
