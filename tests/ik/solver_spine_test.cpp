@@ -73,12 +73,14 @@ float MaxSpineBend(const BodyOutput& out) {
   return worst;
 }
 
-// Head poses the spine cannot follow within its 0.45 rad per joint (a deep bow, a bow with
-// the head turned and rolled, a side lean, an arch back, a head pulled far down): after
-// 1 s held each, no joint between the spine bones bends past the limit, the spine bones keep
-// their lengths, and the head joint is exactly where the headset and its offset put it (the
-// default, non-zero offset).
-void CheckBendLimitAndExactHead(float limit_rad) {
+// Extreme head poses (a deep bow, a bow with the head turned and rolled, a side lean, an arch
+// back, a head pulled far down): after 1 s held each, no joint between the spine bones bends
+// past the limit, the spine bones keep their lengths, and the head joint is exactly where the
+// headset and its offset put it (the default, non-zero offset). At the default 0.45 rad the
+// pelvis placement lets the spine follow them within the limit (largest bend ~0.43 rad); with
+// `at_limit` set, every pose must drive the chain onto the limit, so the limit, not the poses'
+// mildness, is what the first check holds.
+void CheckBendLimitAndExactHead(float limit_rad, bool at_limit) {
   BodySolverConfig cfg;
   cfg.auto_tpose = false;
   cfg.spine_bend_limit_rad = limit_rad;
@@ -133,6 +135,9 @@ void CheckBendLimitAndExactHead(float limit_rad) {
     std::printf("limit %.2f, %-24s max bend %.3f rad\n", static_cast<double>(limit_rad), c.name,
                 static_cast<double>(worst_bend));
     EXPECT_LE(worst_bend, limit_rad + 1e-3f) << c.name << ", limit " << limit_rad;
+    if (at_limit) {
+      EXPECT_GT(worst_bend, limit_rad - 1e-2f) << c.name << " never needed the limit " << limit_rad;
+    }
     EXPECT_LT(worst_head_m, 1e-5f) << c.name << ": the head joint is the headset's";
     EXPECT_LT(worst_neck_m, 1e-4f) << c.name << ": the spine ends exactly at the neck";
     EXPECT_LT(worst_len_m, 1e-3f) << c.name << ": the spine bones keep their lengths";
@@ -140,8 +145,8 @@ void CheckBendLimitAndExactHead(float limit_rad) {
 }
 
 TEST(Spine, BendLimitHoldsAndTheHeadIsExactForPosesBeyondIt) {
-  CheckBendLimitAndExactHead(0.45f);  // the default
-  CheckBendLimitAndExactHead(0.15f);  // a stiff spine: every pose here needs more than that
+  CheckBendLimitAndExactHead(0.45f, false);  // the default
+  CheckBendLimitAndExactHead(0.15f, true);   // a stiff spine: every pose here needs more than that
 }
 
 // The chest (the clavicle line, which follows the chest frame) turns towards hands held out to
