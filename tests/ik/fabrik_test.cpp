@@ -50,7 +50,9 @@ TEST(Fabrik, ConvergesOnAReachableTarget) {
   EXPECT_LT(job.root_error_m, 1e-3f);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(glm::length(p[i + 1] - p[i]), kLen[i], 1e-4f);
   EXPECT_LE(MaxBend(p, {0.0f, 1.0f, 0.0f}), 0.5f + 0.02f);
-  EXPECT_LE(job.iterations, 30);
+  // It stopped on the tolerance, not on the cap.
+  EXPECT_GT(job.iterations, 0);
+  EXPECT_LT(job.iterations, job.max_iterations);
 }
 
 TEST(Fabrik, UnreachableTargetKeepsTheEndExact) {
