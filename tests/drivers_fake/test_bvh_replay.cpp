@@ -89,6 +89,7 @@ TEST_P(BvhReplayVsScorer, DevicePosesEqualBvhEvalExport) {
   std::string error;
   const auto src = BvhMotionSource::load(bvh.string(), error);
   ASSERT_TRUE(src) << error;
+  ASSERT_FALSE(sparse.rows.empty()) << "bvh_eval.py wrote no frames: the comparison would be empty";
   ASSERT_EQ(src->frame_count(), sparse.rows.size());
   EXPECT_NEAR(src->calibration().head_height_m, std::stod(sparse.meta.at("calib_head_height_m")), 1e-3);
   EXPECT_NEAR(src->calibration().arm_span_m, std::stod(sparse.meta.at("calib_arm_span_m")), 1e-3);

@@ -218,7 +218,7 @@ TEST(FakeRig, AnswersTheRealStartupSequences) {
   for (DeviceRole role : {DeviceRole::head, DeviceRole::left_hand, DeviceRole::right_hand}) {
     auto t = rig.open(role);
     const DeviceProtocol* p = find_protocol(t->identity().name);
-    if (p == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no start-up table for " << t->identity().name << " yet";
+    ASSERT_NE(p, nullptr) << "no start-up table for " << t->identity().name;
     ASSERT_FALSE(p->startup.empty());
     for (const ControlStep& step : p->startup) {
       std::vector<std::uint8_t> buf(step.bytes.begin(), step.bytes.end());

@@ -116,7 +116,7 @@ TEST(RoundTrip, IndexHmdThroughTheRealParser) {
   auto t = rig.open(proprio::drivers::DeviceRole::head);
   ASSERT_TRUE(t);
   auto parser = parser_for("index-hmd", read_index_config(*t));
-  if (!parser) GTEST_SKIP() << "SKIPPED LOUDLY: the index-hmd parser is not available yet";
+  ASSERT_TRUE(parser) << "the index-hmd parser refused the config read over the transport";
   const RoundTrip rt = round_trip(*t, *parser, rig.device(DeviceRole::head)->model, 40'001, true);
   std::printf("index-hmd: %llu reports, %llu samples, worst acc %.3f LSB, gyro %.3f LSB, time %.0f ns; "
               "parser dup %llu stale %llu lost %llu\n",
@@ -138,7 +138,7 @@ TEST(RoundTrip, IndexControllerThroughTheRealParser) {
   auto t = rig.open(DeviceRole::right_hand);
   ASSERT_TRUE(t);
   auto parser = parser_for("index-controller", read_index_config(*t));
-  if (!parser) GTEST_SKIP() << "SKIPPED LOUDLY: the index-controller parser is not available yet";
+  ASSERT_TRUE(parser) << "the index-controller parser refused the config read over the transport";
   const RoundTrip rt = round_trip(*t, *parser, rig.device(DeviceRole::right_hand)->model, 25'001, true);
   std::printf("index-controller: %llu reports, %llu samples, worst acc %.3f LSB, gyro %.3f LSB, time %.0f ns\n",
               static_cast<unsigned long long>(rt.reports), static_cast<unsigned long long>(rt.samples), rt.worst_acc_lsb, rt.worst_gyr_lsb,
@@ -167,10 +167,11 @@ TEST(RoundTrip, PsMoveZcm1ThroughTheRealParser) {
     cfg.feature_reports.emplace_back(buf.begin(), buf.begin() + static_cast<long>(r.bytes));
   }
   auto parser = parser_for("psmove-zcm1", cfg);
-  if (!parser) GTEST_SKIP() << "SKIPPED LOUDLY: the psmove-zcm1 parser is not available yet";
+  ASSERT_TRUE(parser) << "the psmove-zcm1 parser refused the calibration blocks";
   const auto* move = dynamic_cast<const proprio::drivers::sony::PsMoveParser*>(parser.get());
   ASSERT_NE(move, nullptr);
   EXPECT_TRUE(move->has_device_calibration());  // the fake's blocks decoded
+  ASSERT_TRUE(rig.device(DeviceRole::left_hand)->model.has_mag) << "worst_mag_uT would check nothing";
   const RoundTrip rt = round_trip(*t, *parser, rig.device(DeviceRole::left_hand)->model, 9'000, false);
   std::printf("psmove-zcm1: %llu reports, %llu samples, worst acc %.3f LSB, gyro %.3f LSB, mag %.3f uT, time %.0f ns\n",
               static_cast<unsigned long long>(rt.reports), static_cast<unsigned long long>(rt.samples), rt.worst_acc_lsb, rt.worst_gyr_lsb,
@@ -209,7 +210,7 @@ TEST(RoundTrip, ConfigMountingUndoesTheChipRotation) {
     while (n < 200) {  // within the still T-pose (the first 2 s)
       const IoResult r = t->read_input(buf, 0);
       ASSERT_EQ(r.status, IoStatus::ok);
-      parser->parse(std::span(buf.data(), r.bytes), out);
+      ASSERT_EQ(parser->parse(std::span(buf.data(), r.bytes), out), ParseError::none);
       for (std::size_t i = 0; i < out.count; ++i, ++n) sum += glm::dvec3(pose.R_device_imu * out.samples[i].acc_mps2);
     }
     const glm::dvec3 mean = sum / double(n);

@@ -6,6 +6,7 @@
 using namespace proprio::drivers::fake;
 
 TEST(Scenarios, EveryNameBuildsAndStartsInACalibrationTpose) {
+  ASSERT_FALSE(scenario_names().empty());
   for (std::string_view name : scenario_names()) {
     std::string error;
     auto src = make_scenario(name, 1.75f, error);
@@ -66,6 +67,7 @@ TEST(Scenarios, DemoScriptShowsEachPostureWithItsLabel) {
 // No teleports: between 1 ms samples no device moves faster than a person can (5 m/s) or
 // turns faster than 20 rad/s.
 TEST(Scenarios, MotionIsContinuousIncludingLoopSeams) {
+  ASSERT_FALSE(scenario_names().empty());
   for (std::string_view name : scenario_names()) {
     std::string error;
     auto src = make_scenario(name, 1.75f, error);

@@ -124,7 +124,7 @@ TEST(Ds4Parser, TimestampUnwrapsAcrossTheU16Wrap) {
     ParsedReport out;
     ASSERT_EQ(parser.parse(build(f, false), out), ParseError::none);
     ASSERT_EQ(out.count, 1u);
-    if (previous >= 0) {
+    if (i > 0) {
       EXPECT_EQ(out.samples[0].t_ns - previous, 4'000'000) << i;  // 750 ticks * 16/3 us
     }
     previous = out.samples[0].t_ns;

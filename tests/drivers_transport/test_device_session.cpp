@@ -231,7 +231,7 @@ TEST(DeviceSession, RepeatedReadErrorsFailTheSession) {
 TEST(DeviceSession, RealDs4UsbStartupWithRealCalibrationBlob) {
   const std::string dir = std::string(PROPRIO_SHARED_DIR) + "/data/hid/sony-dualshock4";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "SKIPPED LOUDLY: " << dir << " is missing; no real DS4 blob";
-  if (pd::find_protocol("ds4-usb") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no ds4-usb protocol built in";
+  ASSERT_NE(pd::find_protocol("ds4-usb"), nullptr) << "no ds4-usb protocol built in";
   pd::HexFile calib, fw;
   std::string error;
   ASSERT_TRUE(pd::read_hex_file(dir + "/feature-0x02-calibration-usb.hex", calib, error)) << error;
@@ -269,7 +269,7 @@ TEST(DeviceSession, RealDs4UsbStartupWithRealCalibrationBlob) {
 TEST(DeviceSession, RealIndexControllerConfigChunksAndImuStream) {
   const std::string dir = std::string(PROPRIO_SHARED_DIR) + "/data/hid/valve-index";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "SKIPPED LOUDLY: " << dir << " is missing; no real Index capture";
-  if (pd::find_protocol("index-controller") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no index-controller protocol";
+  ASSERT_NE(pd::find_protocol("index-controller"), nullptr) << "no index-controller protocol";
   pd::HexFile chunks, imu;
   std::string error;
   ASSERT_TRUE(pd::read_hex_file(dir + "/index-controller-wired-28de-2300-config-0x11-chunks.hex", chunks, error)) << error;
@@ -305,14 +305,14 @@ TEST(DeviceSession, RealIndexControllerConfigChunksAndImuStream) {
   } sink;
   for (std::size_t i = 0; i < imu.reports.size(); ++i) s.pump(static_cast<std::int64_t>(i) * 4 * kMs, 0, sink);
   EXPECT_EQ(s.stats().reports, imu.reports.size());
-  EXPECT_GT(sink.norms.size(), imu.reports.size()) << "ring slots: more unique samples than reports";
+  ASSERT_GT(sink.norms.size(), imu.reports.size()) << "ring slots: more unique samples than reports";
   std::sort(sink.norms.begin(), sink.norms.end());
   const float median = sink.norms[sink.norms.size() / 2];
   EXPECT_NEAR(median, 9.81f, 0.5f) << "resting controller reads about 1 g";
 }
 
 TEST(DeviceSession, ChunkedReadWithoutEndIsCutOff) {
-  if (pd::find_protocol("index-controller") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no index-controller protocol";
+  ASSERT_NE(pd::find_protocol("index-controller"), nullptr) << "no index-controller protocol";
   auto script = std::make_shared<pt::TransportScript>();
   script->feature_replies[0x01] = {0x01, 0x03, 0x02};
   script->feature_replies[0x10] = {0x10, 0x0c, 0x1f};
@@ -336,7 +336,7 @@ TEST(DeviceSession, ChunkedReadWithoutEndIsCutOff) {
 TEST(DeviceSession, RealJoyConSubcommandRepliesReachTheParser) {
   const std::string dir = std::string(PROPRIO_SHARED_DIR) + "/data/hid/nintendo-joycon";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "SKIPPED LOUDLY: " << dir << " is missing; no real Joy-Con capture";
-  if (pd::find_protocol("joycon-left") == nullptr) GTEST_SKIP() << "SKIPPED LOUDLY: no joycon-left protocol";
+  ASSERT_NE(pd::find_protocol("joycon-left"), nullptr) << "no joycon-left protocol";
   pd::HexFile replies, imu;
   std::string error;
   ASSERT_TRUE(pd::read_hex_file(dir + "/left-uart-input-0x21-subcommand-replies.hex", replies, error)) << error;

@@ -131,8 +131,10 @@ TEST(UdevRules, EveryRuleBelongsToATableEntry) {
   std::string error;
   const std::vector<Rule> rules = load_rules(error);
   ASSERT_TRUE(error.empty()) << error;
+  std::size_t granting = 0;
   for (const Rule& r : rules) {
     if (!grants_access(r)) continue;
+    ++granting;
     bool known = false;
     for (const pd::DeviceTableEntry& e : pd::device_table()) {
       known |= e.bus == pd::Bus::usb && r.has("ATTRS{idVendor}", "==", hex4(e.vid, false)) &&
@@ -142,4 +144,5 @@ TEST(UdevRules, EveryRuleBelongsToATableEntry) {
     }
     EXPECT_TRUE(known) << "rule on line " << r.line << " matches no device-table entry";
   }
+  EXPECT_GT(granting, 0u) << "no rule grants access: nothing was checked";
 }

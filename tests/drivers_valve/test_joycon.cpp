@@ -122,9 +122,13 @@ TEST(JoyconCapture, RightJoyconMirrorsYAndZ) {
   auto left = make("joycon-left", false);
   auto right = make("joycon-right", false);
   pd::ParsedReport a, b;
+  std::size_t compared = 0;
   for (const auto& r : reports(kImu)) {
     ASSERT_EQ(left->parse(r, a), pd::ParseError::none);
     ASSERT_EQ(right->parse(r, b), pd::ParseError::none);
+    ASSERT_EQ(a.count, 3u);  // else the loop below compares stale (zero) samples
+    ASSERT_EQ(b.count, 3u);
+    ++compared;
     for (std::size_t i = 0; i < 3; ++i) {
       EXPECT_FLOAT_EQ(b.samples[i].acc_mps2.x, a.samples[i].acc_mps2.x);
       EXPECT_FLOAT_EQ(b.samples[i].acc_mps2.y, -a.samples[i].acc_mps2.y);
@@ -134,6 +138,7 @@ TEST(JoyconCapture, RightJoyconMirrorsYAndZ) {
       EXPECT_FLOAT_EQ(b.samples[i].gyr_radps.z, -a.samples[i].gyr_radps.z);
     }
   }
+  EXPECT_EQ(compared, 316u);  // every report of the capture
 }
 
 TEST(JoyconParser, ExactConversionOnAHandBuiltReport) {

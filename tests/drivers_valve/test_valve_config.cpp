@@ -218,4 +218,5 @@ TEST(ValveImu, SlightlyOlderReportIsDuplicatesNotARestart) {
   parser.parse(imu_report(raw, 50'144'000u, 13), out);
   ASSERT_EQ(parser.parse(imu_report(raw, 40'000'000u, 200), out), pd::ParseError::none);  // 0.2 s older
   EXPECT_EQ(out.count, 0u);
+  EXPECT_EQ(parser.stats().duplicates, 3u);  // all three slots counted as duplicates, not dropped silently
 }

@@ -424,6 +424,7 @@ TEST(Watchman, RepeatedReportIsADuplicate) {
     ASSERT_EQ(p->parse(r, out), pd::ParseError::none);
     EXPECT_EQ(out.count, 0u);
   }
+  EXPECT_GT(with_imu, 0u) << "no report carried IMU samples: nothing was repeated";
   EXPECT_EQ(p->stats().duplicates, with_imu);
 }
 
