@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -51,5 +52,14 @@ constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace sony_test
 
-#define SONY_SKIP_IF_MISSING(reports, why) \
-  if ((reports).empty()) GTEST_SKIP() << "SKIPPED: real Sony data not available (" << (why) << ")"
+// Skips (reported as skipped by ctest) only when the shared captures are not on this machine;
+// with them present, a capture that is missing, unreadable or empty fails the test.
+#define SONY_SKIP_IF_MISSING(reports, why)                                                        \
+  do {                                                                                            \
+    if ((reports).empty()) {                                                                      \
+      if (std::filesystem::exists(sony_test::shared_path(""))) {                                  \
+        FAIL() << "real Sony capture unusable although the shared data is here: " << (why);       \
+      }                                                                                           \
+      GTEST_SKIP() << "SKIPPED: real Sony data not available (" << (why) << ")";                \
+    }                                                                                             \
+  } while (0)

@@ -107,7 +107,7 @@ TEST(Ds4Parser, BluetoothReportNeedsValidCrc) {
 
   f.timestamp = 750;
   r = build(f, true);
-  r[30] ^= 0x40;  // one flipped bit in the accel field
+  r[30] ^= 0x40;  // one flipped bit past the sensor fields: the CRC covers every byte
   EXPECT_EQ(parser.parse(r, out), ParseError::bad_crc);
   EXPECT_EQ(out.count, 0u);
   EXPECT_EQ(parser.stats().rejected, 1u);

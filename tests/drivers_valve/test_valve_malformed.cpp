@@ -22,10 +22,12 @@ std::unique_ptr<pd::ImuParser> make(const char* name) {
   return p;
 }
 
+const std::filesystem::path kViveImu = hid_data("valve-vive/vive-hmd-28de-2000-ep81-report-0x20-imu.hex");
+
 std::vector<std::vector<std::uint8_t>> real_reports(std::size_t n) {
   pd::HexFile f;
   std::string error;
-  pd::read_hex_file(hid_data("valve-vive/vive-hmd-28de-2000-ep81-report-0x20-imu.hex").string(), f, error);
+  EXPECT_TRUE(pd::read_hex_file(kViveImu.string(), f, error)) << error;
   std::vector<std::vector<std::uint8_t>> out;
   for (std::size_t i = 0; i < f.reports.size() && i < n; ++i) out.push_back(f.reports[i].bytes);
   return out;
@@ -51,8 +53,9 @@ TEST(ValveMalformed, ShortLongWrongIdEmpty) {
 }
 
 TEST(ValveMalformed, RejectedReportDoesNotDisturbTheStream) {
+  PROPRIO_REQUIRE_CAPTURE(kViveImu);
   const auto reports = real_reports(40);
-  if (reports.size() < 40) GTEST_SKIP() << "SKIPPED: real Vive capture missing (shared data absent)";
+  ASSERT_EQ(reports.size(), 40u) << "the capture is there but has fewer reports: " << kViveImu;
   auto clean = make("vive-hmd");
   auto noisy = make("vive-hmd");
   pd::ParsedReport a, b;
@@ -71,21 +74,25 @@ TEST(ValveMalformed, RejectedReportDoesNotDisturbTheStream) {
 }
 
 TEST(ValveMalformed, RepeatedReportGivesNoNewSamples) {
+  PROPRIO_REQUIRE_CAPTURE(kViveImu);
   const auto reports = real_reports(3);
-  if (reports.size() < 3) GTEST_SKIP() << "SKIPPED: real Vive capture missing (shared data absent)";
+  ASSERT_EQ(reports.size(), 3u) << "the capture is there but has fewer reports: " << kViveImu;
   auto p = make("vive-hmd");
   pd::ParsedReport out;
   p->parse(reports[0], out);
   p->parse(reports[1], out);
   EXPECT_GT(out.count, 0u);
+  const auto duplicates_before = p->stats().duplicates;
   ASSERT_EQ(p->parse(reports[1], out), pd::ParseError::none);
   EXPECT_EQ(out.count, 0u);
-  EXPECT_EQ(p->stats().duplicates >= 3u, true);
+  // All three samples of the repeated report are counted as duplicates, no more, no fewer.
+  EXPECT_EQ(p->stats().duplicates, duplicates_before + 3u);
 }
 
 TEST(ValveMalformed, ResetStartsANewStream) {
+  PROPRIO_REQUIRE_CAPTURE(kViveImu);
   const auto reports = real_reports(3);
-  if (reports.size() < 3) GTEST_SKIP() << "SKIPPED: real Vive capture missing (shared data absent)";
+  ASSERT_EQ(reports.size(), 3u) << "the capture is there but has fewer reports: " << kViveImu;
   auto p = make("index-hmd");
   pd::ParsedReport out;
   p->parse(reports[0], out);
