@@ -28,21 +28,30 @@ inline drivers::ImuSample make_sample(std::int64_t t_ns, const glm::quat& q, con
   return s;
 }
 
+// A non-finite estimate is infinitely wrong: fmin/fmax would otherwise turn NaN into 0 deg
+// (and a worst-of loop would skip it), so a filter that outputs NaN would pass every check.
+inline bool finite_quat(const glm::quat& q) {
+  return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+}
+
 // Angle of the rotation between two orientations, degrees.
 inline float angle_deg(const glm::quat& a, const glm::quat& b) {
   const glm::quat e = glm::normalize(a * glm::conjugate(b));
+  if (!finite_quat(e)) return INFINITY;
   return 2.0f * std::acos(std::fmin(1.0f, std::fabs(e.w))) * 57.2957795f;
 }
 
 // Tilt-only part of the error (heading removed), degrees: BROAD's inclination.
 inline float inclination_deg(const glm::quat& est, const glm::quat& truth) {
   const glm::quat e = glm::normalize(est * glm::conjugate(truth));
+  if (!finite_quat(e)) return INFINITY;
   return 2.0f * std::acos(std::fmin(1.0f, std::sqrt(e.w * e.w + e.z * e.z))) * 57.2957795f;
 }
 
 // Heading-only part of the error, degrees.
 inline float heading_deg(const glm::quat& est, const glm::quat& truth) {
   const glm::quat e = glm::normalize(est * glm::conjugate(truth));
+  if (!finite_quat(e)) return INFINITY;
   return 2.0f * std::atan2(std::fabs(e.z), std::fabs(e.w)) * 57.2957795f;
 }
 

@@ -42,6 +42,10 @@ double total_rmse_deg(const std::vector<glm::quat>& est, const BroadTrial& trial
   double c = 0.0;
   for (std::size_t i = 0; i < est.size(); ++i) {
     if (!trial.evaluated[i]) continue;
+    // A NaN estimate would come out as 0 deg through fmin below: count it as infinitely wrong.
+    if (!std::isfinite(est[i].w) || !std::isfinite(est[i].x) || !std::isfinite(est[i].y) || !std::isfinite(est[i].z)) {
+      return INFINITY;
+    }
     const glm::quat& g = trial.truth[i];
     const glm::dquat e = glm::normalize(glm::dquat(est[i].w, est[i].x, est[i].y, est[i].z) *
                                         glm::conjugate(glm::normalize(glm::dquat(g.w, g.x, g.y, g.z))));

@@ -9,14 +9,19 @@ namespace {
 
 TEST(FastMath, Atan2MatchesLibmEverywhere) {
   float worst = 0.0f;
+  int non_finite = 0;
   for (int i = 0; i < 3600; ++i) {
     const float a = static_cast<float>(i) * 0.1f * kDegToRad - kPi;
     for (const float r : {1e-3f, 1.0f, 50.0f}) {
       const float y = r * std::sin(a);
       const float x = r * std::cos(a);
-      worst = std::fmax(worst, std::fabs(wrap_pi(fast_atan2(y, x) - std::atan2(y, x))));
+      const float err = std::fabs(wrap_pi(fast_atan2(y, x) - std::atan2(y, x)));
+      // fmax drops a NaN, so a non-finite result must fail here and not vanish from `worst`.
+      if (!std::isfinite(err)) ++non_finite;
+      worst = std::fmax(worst, err);
     }
   }
+  EXPECT_EQ(non_finite, 0);
   EXPECT_LT(worst, 2e-5f);
   EXPECT_EQ(fast_atan2(0.0f, 0.0f), 0.0f);
 }
@@ -34,10 +39,14 @@ TEST(FastMath, RotvecToQuatMatchesAngleAxisSmallAndLarge) {
 }
 
 TEST(FastMath, DegenerateQuaternionBecomesIdentity) {
-  const glm::quat q = normalized_or_identity(glm::quat(0.0f, 0.0f, 0.0f, 0.0f));
-  EXPECT_EQ(q.w, 1.0f);
-  const glm::quat n = normalized_or_identity(glm::quat(NAN, 0.0f, 0.0f, 0.0f));
-  EXPECT_EQ(n.w, 1.0f);
+  // Identity is all four components, not just w.
+  for (const glm::quat& in : {glm::quat(0.0f, 0.0f, 0.0f, 0.0f), glm::quat(NAN, 0.0f, 0.0f, 0.0f)}) {
+    const glm::quat q = normalized_or_identity(in);
+    EXPECT_EQ(q.w, 1.0f);
+    EXPECT_EQ(q.x, 0.0f);
+    EXPECT_EQ(q.y, 0.0f);
+    EXPECT_EQ(q.z, 0.0f);
+  }
 }
 
 }  // namespace

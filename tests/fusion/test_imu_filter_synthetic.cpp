@@ -151,7 +151,7 @@ TEST(ImuFilterSynthetic, DuplicateAndBackwardTimestampsAreIgnored) {
   EXPECT_LT(angle_deg(f.quat_9d(), before), 1e-4f);
 }
 
-// The 6D output does not depend on the magnetometer (heading is decoupled).
+// A non-finite gyro drops the sample; a non-finite field drops only the magnetometer part.
 TEST(ImuFilterSynthetic, NonFiniteSamplesAreDropped) {
   ImuFilter f;
   for (int i = 0; i < 100; ++i) f.update(make_sample(i * kDt285Hz_ns, kTilted, glm::vec3(0.0f)));
@@ -164,6 +164,7 @@ TEST(ImuFilterSynthetic, NonFiniteSamplesAreDropped) {
   EXPECT_LT(angle_deg(f.quat_9d(), kTilted), 0.1f);
 }
 
+// The 6D output does not depend on the magnetometer (heading is decoupled).
 TEST(ImuFilterSynthetic, SixDIsIndependentOfMagnetometer) {
   ImuFilter with_mag;
   ImuFilter without;
