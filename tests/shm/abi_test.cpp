@@ -16,23 +16,14 @@
 
 namespace {
 
-#define CXX_ENTRY(type, field) {#type "." #field, offsetof(type, field)}
-#define CXX_SIZE(type) {"sizeof " #type, sizeof(type)}
+#define CXX_ENTRY(type, field) {#type "." #field, offsetof(type, field)},
+#define CXX_SIZE(type) {"sizeof " #type, sizeof(type)},
 
-const std::map<std::string, std::size_t> kCxxView = {
-    CXX_SIZE(proprio_shm_header), CXX_SIZE(proprio_shm_topology), CXX_SIZE(proprio_shm_slot),
-    CXX_SIZE(proprio_shm_frame), CXX_SIZE(proprio_shm_pose), CXX_SIZE(proprio_shm_device),
-    CXX_SIZE(proprio_shm_bone), CXX_SIZE(proprio_shm_device_info),
-    CXX_ENTRY(proprio_shm_header, generation), CXX_ENTRY(proprio_shm_header, writer_pid),
-    CXX_ENTRY(proprio_shm_header, state), CXX_ENTRY(proprio_shm_header, write_index),
-    CXX_ENTRY(proprio_shm_header, heartbeat_ns), CXX_ENTRY(proprio_shm_topology, bones),
-    CXX_ENTRY(proprio_shm_topology, devices), CXX_ENTRY(proprio_shm_frame, joints),
-    CXX_ENTRY(proprio_shm_frame, devices), CXX_ENTRY(proprio_shm_frame, arc_points_m),
-    CXX_ENTRY(proprio_shm_slot, frame), CXX_ENTRY(proprio_shm_device, sample_time_ns),
-    CXX_ENTRY(proprio_shm_bone, rest_model), CXX_ENTRY(proprio_shm_device_info, role),
-};
+const std::map<std::string, std::size_t> kCxxView = {PROPRIO_ABI_LAYOUT(CXX_ENTRY, CXX_SIZE)};
 
 TEST(ShmAbi, CAndCxxCompilersAgreeOnEveryCheckedLayoutValue) {
+  // 8 sizes and 84 fields: every field of every struct in shm.h (a duplicate name would shrink the map).
+  ASSERT_EQ(proprio_abi_c_entry_count, 92u);
   ASSERT_EQ(proprio_abi_c_entry_count, kCxxView.size());
   for (std::size_t i = 0; i < proprio_abi_c_entry_count; ++i) {
     const abi_entry& e = proprio_abi_c_entries[i];

@@ -96,6 +96,7 @@ TEST(ShmLifecycle, CleanCloseMarksClosedAndRemovesTheSegment) {
   auto second = make_writer(name);
   ASSERT_EQ(proprio_shm_reopen(r), PROPRIO_SHM_OK);
   second->publish(frame);
+  frame.frame_number = ~0ull;  // publish() wrote 0 into our copy too: only the read may restore it
   EXPECT_EQ(proprio_shm_read_latest(r, &frame), PROPRIO_SHM_OK);
   EXPECT_EQ(frame.frame_number, 0u);
   proprio_shm_close(r);
@@ -151,6 +152,7 @@ TEST(ShmLifecycle, KillNineThenRestartReadersResyncWithoutRemapping) {
   EXPECT_EQ(proprio_shm_generation(r), writer->generation());
   EXPECT_EQ(proprio_shm_read_latest(r, &frame), PROPRIO_SHM_NO_FRAME);  // the ring was emptied
   writer->publish(frame);
+  frame.frame_number = ~0ull;  // publish() wrote 0 into our copy too: only the read may restore it
   ASSERT_EQ(proprio_shm_read_latest(r, &frame), PROPRIO_SHM_OK);
   EXPECT_EQ(frame.frame_number, 0u);
   EXPECT_EQ(proprio_shm_check_writer(r, 0, kAliveWithinNs), PROPRIO_SHM_OK);

@@ -175,6 +175,9 @@ TEST(ShmRing, ReaderMappingIsReadOnly) {
   // The store faults: the child dies of SIGSEGV (or, under ASan, exits reporting it).
   const int rc = proprio::test::wait_child(pid);
   EXPECT_NE(rc, 0) << "a reader could write into the segment";
+  // 2 is the child's own "could not open": then no store was tried and the test proves nothing.
+  EXPECT_NE(rc, 2) << "the child could not open the segment";
+  EXPECT_NE(rc, -1) << "the child was not reaped";
   proprio_shm_reader* r = nullptr;
   ASSERT_EQ(proprio_shm_open(name.c_str(), &r, nullptr, 0), PROPRIO_SHM_OK);
   EXPECT_EQ(proprio_shm_header_of(r)->state, PROPRIO_SHM_STATE_STARTING) << "the write landed";
