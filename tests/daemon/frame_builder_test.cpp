@@ -19,7 +19,13 @@ TEST(FrameBuilder, PoseRoundTripKeepsXyzwOrder) {
   const Pose p{{1.0f, 2.0f, 3.0f}, glm::normalize(glm::quat(0.5f, 0.1f, 0.2f, 0.3f))};
   const proprio_shm_pose s = to_shm(p, 7u);
   EXPECT_EQ(s.flags, 7u);
+  // Every component in its slot: a y/z swap undone by from_shm would pass the round trip.
+  EXPECT_FLOAT_EQ(s.position_m[0], 1.0f);
+  EXPECT_FLOAT_EQ(s.position_m[1], 2.0f);
+  EXPECT_FLOAT_EQ(s.position_m[2], 3.0f);
   EXPECT_FLOAT_EQ(s.orientation_xyzw[0], p.orientation.x);
+  EXPECT_FLOAT_EQ(s.orientation_xyzw[1], p.orientation.y);
+  EXPECT_FLOAT_EQ(s.orientation_xyzw[2], p.orientation.z);
   EXPECT_FLOAT_EQ(s.orientation_xyzw[3], p.orientation.w);
   const Pose back = from_shm(s);
   EXPECT_FLOAT_EQ(back.position_m.z, 3.0f);

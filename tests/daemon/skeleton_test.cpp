@@ -116,6 +116,9 @@ TEST(Skeleton, SecondDaemonOnTheSameNameIsRefused) {
   int status = 0;
   ::waitpid(second, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << read_file(dir.file("second.log"));
+  // Refused for the reason under test, not failing for some other one.
+  EXPECT_NE(read_file(dir.file("second.log")).find("already publishes '" + shm + "'"), std::string::npos)
+      << read_file(dir.file("second.log"));
   proprio_shm_frame f{};
   EXPECT_TRUE(wait_frame(r, f, 10.0)) << "the first daemon must keep publishing";
   EXPECT_EQ(stop_process(first), 0);

@@ -154,6 +154,7 @@ TEST(ControlCommands, CalibrateGyroWaitsForRestOrSaysWhy) {
   ASSERT_EQ(still.proprio("calibrate gyro --timeout 20 --json", out), 0) << out << still.log();
   const json reply = json::parse(out.substr(out.find('{')));
   ASSERT_EQ(reply["devices"].size(), 3u) << out;
+  bool checked_left_bias = false;  // the bias check below must not be skipped by a role rename
   for (const auto& dev : reply["devices"]) {
     EXPECT_EQ(dev["at_rest"], true) << out;
     EXPECT_EQ(dev["bias_converged"], true) << out;
@@ -164,8 +165,10 @@ TEST(ControlCommands, CalibrateGyroWaitsForRestOrSaysWhy) {
       double norm2 = 0;
       for (const auto& v : dev["gyro_bias_dps"]) norm2 += v.get<double>() * v.get<double>();
       EXPECT_NEAR(std::sqrt(norm2), 1.54, 0.3) << out;
+      checked_left_bias = true;
     }
   }
+  EXPECT_TRUE(checked_left_bias) << "no 'left hand' device in the reply: " << out;
   const json none = call_ok(still, {{"cmd", "calibrate"}, {"kind", "gyro"}, {"device", "serial:NOPE"}});
   EXPECT_EQ(none["error"], "no device matches 'serial:NOPE' (see proprio devices)");
   EXPECT_EQ(still.stop(), 0);

@@ -187,6 +187,8 @@ TEST_F(RecordReplay, BvhParsesAndItsForwardKinematicsMatchesTheSolvedJoints) {
     ASSERT_EQ(run_command("/usr/bin/python3 " + shared_dir() + "/tools/bvh_eval.py info '" + bvh + "'", info), 0) << info;
     EXPECT_NE(info.find("frames: " + std::to_string(clip_frames_)), std::string::npos) << info;
     EXPECT_NE(info.find("units: m (1.00000 m/unit)  up axis in file: y"), std::string::npos) << info;
+  } else {
+    std::printf("*** %s/tools/bvh_eval.py is absent: the bvh_eval.py check was NOT run ***\n", shared_dir().c_str());
   }
 }
 
@@ -222,7 +224,14 @@ TEST(RecordRealTime, TheBodyFacesTheIdlePersonFromTheFirstTrackedPose) {
   ASSERT_GT(rows.size(), 100u);
   // The idle person faces -Z and glances at most 8 deg aside; the hips take part of a glance.
   double worst_deg = 0.0;
-  for (const auto& r : rows) worst_deg = std::max(worst_deg, std::fabs(r[static_cast<std::size_t>(heading_col)]));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    ASSERT_GT(r.size(), static_cast<std::size_t>(heading_col)) << "row " << i << " has no heading cell";
+    const double heading = r[static_cast<std::size_t>(heading_col)];
+    // std::max would keep worst over a NaN: a row without a real heading must fail.
+    ASSERT_TRUE(std::isfinite(heading)) << "row " << i;
+    worst_deg = std::max(worst_deg, std::fabs(heading));
+  }
   EXPECT_LT(worst_deg, 8.0) << "the pelvis heading strays from the person's facing";
 }
 

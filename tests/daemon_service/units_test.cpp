@@ -69,13 +69,15 @@ TEST(SystemUnit, SystemdAcceptsIt) {
 }
 
 TEST(UserUnit, SystemdAcceptsIt) {
-  if (!have_systemd_analyze()) GTEST_SKIP() << "systemd-analyze is not installed: unit NOT verified";
-  TempDir dir;
-  TempDir runtime;  // a user manager needs $XDG_RUNTIME_DIR even offline
+  // The file's own lines need no systemd-analyze: checked before the skip, not lost with it.
   const std::string unit = read(kUnits + "propriod-user.service");
+  ASSERT_FALSE(unit.empty());
   EXPECT_NE(unit.find("\nType=notify"), std::string::npos);
   EXPECT_NE(unit.find("\nRuntimeDirectory=proprio"), std::string::npos);
   EXPECT_NE(unit.find("\nWantedBy=default.target"), std::string::npos);
+  if (!have_systemd_analyze()) GTEST_SKIP() << "systemd-analyze is not installed: unit NOT verified";
+  TempDir dir;
+  TempDir runtime;  // a user manager needs $XDG_RUNTIME_DIR even offline
   std::string out;
   const int rc = run_command("XDG_RUNTIME_DIR='" + runtime.path() + "' systemd-analyze verify --user '" +
                                  with_existing_binary(dir, "propriod-user.service") + "'",
