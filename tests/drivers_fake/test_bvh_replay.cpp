@@ -110,8 +110,11 @@ TEST_P(BvhReplayVsScorer, DevicePosesEqualBvhEvalExport) {
       const glm::vec3 pos{row[sparse.col(p + "_px")], row[sparse.col(p + "_py")], row[sparse.col(p + "_pz")]};
       const glm::quat q{static_cast<float>(row[sparse.col(p + "_qw")]), static_cast<float>(row[sparse.col(p + "_qx")]),
                         static_cast<float>(row[sparse.col(p + "_qy")]), static_cast<float>(row[sparse.col(p + "_qz")])};
-      worst_mm = std::max(worst_mm, 1000.0 * static_cast<double>(glm::length(poses[d]->position_m - pos)));
-      worst_deg = std::max(worst_deg, angle_deg(poses[d]->orientation, q));
+      // A NaN would vanish in std::max; count it as infinitely wrong.
+      const double err_mm = 1000.0 * static_cast<double>(glm::length(poses[d]->position_m - pos));
+      const double err_deg = angle_deg(poses[d]->orientation, q);
+      worst_mm = std::max(worst_mm, std::isfinite(err_mm) ? err_mm : HUGE_VAL);
+      worst_deg = std::max(worst_deg, std::isfinite(err_deg) ? err_deg : HUGE_VAL);
     }
     label_match += to_string(t.posture) == gt.text[f][state_col] ? 1 : 0;
   }

@@ -187,6 +187,23 @@ TEST(ImuFilterSynthetic, RestoredBiasIsUsedAndFlaggedConverged) {
   f.set_bias(glm::vec3(0.01f, 0.0f, -0.01f), 0.0005f);
   EXPECT_TRUE(f.flags().bias_converged);
   EXPECT_NEAR(f.bias_radps().x, 0.01f, 1e-7f);
+  // Used: a still sensor whose gyro reads exactly that bias gives no rate and no heading drift
+  // from the first samples on, where a filter without it still turns at the bias.
+  const glm::vec3 bias_radps(0.01f, 0.0f, -0.01f);
+  ImuFilter restored, fresh;
+  restored.set_bias(bias_radps, 0.0005f);
+  for (int i = 0; i < 143; ++i) {  // 0.5 s at 285 Hz
+    restored.update(make_sample(i * kDt285Hz_ns, glm::quat(1, 0, 0, 0), bias_radps));
+    fresh.update(make_sample(i * kDt285Hz_ns, glm::quat(1, 0, 0, 0), bias_radps));
+  }
+  std::printf("restored bias: rate %.2e rad/s, heading %.4f deg; fresh: rate %.2e, heading %.4f deg\n",
+              static_cast<double>(glm::length(restored.angular_rate_radps())),
+              static_cast<double>(heading_deg(restored.quat_6d(), glm::quat(1, 0, 0, 0))),
+              static_cast<double>(glm::length(fresh.angular_rate_radps())),
+              static_cast<double>(heading_deg(fresh.quat_6d(), glm::quat(1, 0, 0, 0))));
+  EXPECT_LT(glm::length(restored.angular_rate_radps()), 1e-4f);
+  EXPECT_LT(heading_deg(restored.quat_6d(), glm::quat(1, 0, 0, 0)), 0.01f);
+  EXPECT_GT(heading_deg(fresh.quat_6d(), glm::quat(1, 0, 0, 0)), 0.05f) << "the contrast: without it the heading drifts";
   // Garbage in: clipped or zeroed, never NaN.
   f.set_bias(glm::vec3(NAN, 1.0f, 0.0f), NAN);
   EXPECT_TRUE(std::isfinite(f.bias_radps().x));

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdint>
 #include <vector>
 
@@ -92,8 +93,18 @@ TEST(ShmRing, ReaderProcessesNeverAcceptATornFrameAndCountEveryLostOne) {
     new (&results[i]) ReaderResult{};
     pids.push_back(proprio::test::spawn([&, i] { return run_reader(name.c_str(), modes[i], &results[i]); }));
   }
+  // A reader that cannot open the segment never becomes ready: fail in 10 s, not at the
+  // ctest timeout.
+  const std::int64_t ready_deadline_ns = proprio::test::now_ns() + 10'000'000'000;
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    while (results[i].ready.load() == 0) ::usleep(100);
+    while (results[i].ready.load() == 0) {
+      if (proprio::test::now_ns() > ready_deadline_ns) {
+        for (pid_t pid : pids) ::kill(pid, SIGKILL);
+        for (pid_t pid : pids) proprio::test::wait_child(pid);
+        FAIL() << "reader " << i << " was not ready after 10 s (could it open the segment?)";
+      }
+      ::usleep(100);
+    }
   }
 
   proprio_shm_frame frame{};
