@@ -3,6 +3,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -209,6 +210,24 @@ TEST(ControlSocketPath, FollowsSystemdAndTheSession) {
   ::setenv("PROPRIO_CONTROL_SOCKET", "/tmp/from-env", 1);
   EXPECT_EQ(client_control_socket_path(""), "/tmp/from-env");
   ::unsetenv("PROPRIO_CONTROL_SOCKET");
+}
+
+// A user service (not root, no RUNTIME_DIRECTORY) puts its socket in the session's runtime
+// directory. As root the check runs in a child that first drops to nobody (65534).
+TEST(ControlSocketPath, AUserServiceUsesTheSessionRuntimeDirectory) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(3);
+    if (::geteuid() == 0) ::_exit(4);
+    ::unsetenv("RUNTIME_DIRECTORY");
+    ::setenv("XDG_RUNTIME_DIR", "/run/user/4242", 1);
+    ::_exit(default_control_socket_path() == "/run/user/4242/proprio/control" ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: wrong path, 3/4: could not drop root in the child";
 }
 
 }  // namespace
