@@ -46,10 +46,12 @@ class CliTest : public ::testing::Test {
   }
   test::TempDir dir_;
   ControlServerOptions options_;
-  ControlServer server_;
   std::mutex mutex_;
   int recenters_ = 0;
   json last_;
+  // Last, so it is destroyed first: its destructor joins the server thread before the state
+  // its handlers write goes away (TSan saw last_ destroyed while the thread could still run).
+  ControlServer server_;
 };
 
 TEST_F(CliTest, StatusPrintsTheReply) {

@@ -51,9 +51,11 @@ class ControlTest : public ::testing::Test {
 
   test::TempDir dir_;
   ControlServerOptions options_;
-  ControlServer server_;
   std::mutex mutex_;
   std::string profile_ = "default";
+  // Last, so it is destroyed first: its destructor joins the server thread before the state
+  // its handlers use goes away.
+  ControlServer server_;
 };
 
 TEST_F(ControlTest, RoundTripThroughTheSocket) {
