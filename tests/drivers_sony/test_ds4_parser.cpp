@@ -41,7 +41,10 @@ std::vector<std::uint8_t> build(const Ds4Fields& f, bool bt) {
   std::vector<std::uint8_t> r(bt ? ds4::kBtReportSize : ds4::kUsbReportSize, 0);
   r[0] = bt ? ds4::kBtReportId : ds4::kUsbReportId;
   if (bt) r[1] = 0xC0;  // hid + crc flags as a real pad sends
-  const std::size_t c = bt ? ds4::kBtCommonOffset : ds4::kUsbCommonOffset;
+  // The common block's start as hid-playstation lays it out, typed in here so a wrong offset in
+  // the parser cannot hide: USB after the report id (1), Bluetooth 0x11 after the id and two
+  // bytes (struct dualshock4_input_report_bt: report_id, reserved[2], common).
+  const std::size_t c = bt ? 3 : 1;
   r[c + 0] = f.lx;
   r[c + 1] = f.ly;
   r[c + 2] = f.rx;

@@ -27,7 +27,9 @@ std::vector<std::uint8_t> build(bool bt, std::uint32_t timestamp, std::uint8_t s
                                 std::array<int, 3> accel, std::uint8_t status = 0x07) {
   std::vector<std::uint8_t> r(bt ? dualsense::kBtReportSize : dualsense::kUsbReportSize, 0);
   r[0] = bt ? dualsense::kBtReportId : dualsense::kUsbReportId;
-  const std::size_t c = bt ? dualsense::kBtCommonOffset : dualsense::kUsbCommonOffset;
+  // The input block's start as hid-playstation reads it (&data[1] over USB, &data[2] for the
+  // Bluetooth 0x31 report), typed in here so a wrong offset in the parser cannot hide.
+  const std::size_t c = bt ? 2 : 1;
   for (std::size_t i = 0; i < 4; ++i) r[c + i] = 128;
   r[c + 4] = 255;  // L2 fully pressed
   r[c + 6] = seq;

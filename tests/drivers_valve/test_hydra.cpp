@@ -25,9 +25,12 @@ void put16(std::vector<std::uint8_t>& r, std::size_t at, int v) {
 
 // Controller 0: at (100, -250, 400) mm, rotated 90 deg about z; controller 1 absent (zeros).
 std::vector<std::uint8_t> report(std::uint8_t seq) {
-  std::vector<std::uint8_t> r(pr::kReportSize, 0);
-  r[pr::kSeqOffset] = seq;
-  const std::size_t o = pr::kControllerOffset[0];
+  // The layout typed in from the published drivers (Monado's hydra driver, after VRPN's): a
+  // 52-byte report, the sequence number at byte 7, the controllers' blocks at 8 and 30. Not the
+  // parser's constants, so a wrong offset there cannot hide.
+  std::vector<std::uint8_t> r(52, 0);
+  r[7] = seq;
+  const std::size_t o = 8;
   put16(r, o, 100);
   put16(r, o + 2, -250);
   put16(r, o + 4, 400);
