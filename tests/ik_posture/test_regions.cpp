@@ -1,6 +1,7 @@
 // Region geometry of both readings of the paper's crouch / lean / step classifier.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -90,13 +91,16 @@ TEST(PaperSensible, PointsInsideAndOutsideEachRegion) {
 
 TEST(PaperSensible, ScaleInvariant) {
   // Grid offset from round numbers so that no point sits exactly on a boundary.
+  std::array<int, 4> seen{};  // per state: the grid must cross every region, or a classifier
+                              // that always answered the same would pass
   for (float u = 0.013f; u <= 0.8f; u += 0.05f) {
     for (float v = 0.037f; v <= 1.3f; v += 0.05f) {
-      EXPECT_EQ(pp::ClassifyPaperSensible(u * 1.2f, v * 1.2f, 1.2f).state,
-                pp::ClassifyPaperSensible(u * 1.9f, v * 1.9f, 1.9f).state)
-          << "u=" << u << " v=" << v;
+      const Posture small = pp::ClassifyPaperSensible(u * 1.2f, v * 1.2f, 1.2f).state;
+      EXPECT_EQ(small, pp::ClassifyPaperSensible(u * 1.9f, v * 1.9f, 1.9f).state) << "u=" << u << " v=" << v;
+      ++seen[static_cast<std::size_t>(small)];
     }
   }
+  for (std::size_t s = 0; s < seen.size(); ++s) EXPECT_GT(seen[s], 0) << "state " << s << " never on the grid";
 }
 
 TEST(Regions, DegenerateInputsAreStandWithNoMargin) {
