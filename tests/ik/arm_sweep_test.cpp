@@ -157,6 +157,11 @@ TEST(ArmSweep, NoFlipWhenThePoleLinesUpWithTheArm) {
     ASSERT_TRUE(solver.Run(in, out));
     if (i > 0) max_jump = std::max(max_jump, glm::length(out.elbow_m - last));
     last = out.elbow_m;
+    // The elbow follows the hand on every frame (a stuck elbow would pass the jump bound):
+    // both bones keep their lengths.
+    EXPECT_NEAR(glm::length(out.elbow_m - out.shoulder_m), body.upper_arm_m, 1e-3f) << "frame " << i;
+    EXPECT_NEAR(glm::length(out.wrist_m - out.elbow_m), body.forearm_m, 1e-3f) << "frame " << i;
+    EXPECT_LT(glm::length(out.wrist_m - in.wrist_target_m), 1e-3f) << "frame " << i << ": the wrist is on its target";
   }
   EXPECT_LT(max_jump, 0.05f);
 }
