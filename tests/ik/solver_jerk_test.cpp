@@ -123,6 +123,11 @@ float TouchdownSpeed(const Scenario& sc, int hz, int window) {
   for (std::size_t s = 0; s < 2; ++s) {
     for (std::size_t i = 1; i < ankle[s].size(); ++i) {
       if (planted[s][i - 1] || !planted[s][i]) continue;
+      // A touchdown earlier than the window would read before the first frame.
+      if (i < static_cast<std::size_t>(window)) {
+        ADD_FAILURE() << "touchdown at frame " << i << " is inside the window";
+        continue;
+      }
       ++touchdowns;
       // The last frames of the swing into the touchdown frame.
       for (std::size_t k = i + 1 - static_cast<std::size_t>(window); k <= i; ++k) {
