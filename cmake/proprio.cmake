@@ -18,6 +18,8 @@ function(proprio_add_gtest)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  # The header-only helpers of tests/common (proprio_test/worst.hpp) for every test.
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${T_NAME} PRIVATE
     PROPRIO_SHARED_DIR="${PROPRIO_SHARED_DIR}"
     PROPRIO_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

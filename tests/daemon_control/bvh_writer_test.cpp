@@ -15,6 +15,7 @@
 #include "proprio/drivers/fake/bvh.hpp"
 #include "proprio/ik/io/bvh_writer.hpp"
 #include "proprio/ik/skeleton.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio {
 namespace {
@@ -95,23 +96,19 @@ TEST(BvhWriter, RigidPosesComeBackWithinAMillimetre) {
   std::vector<glm::dvec3> p(clip->joints.size());
   std::vector<glm::dmat3> r(clip->joints.size());
   double worst_m = 0.0, worst_rot = 0.0;
-  int non_finite = 0;  // std::max(worst, NaN) keeps worst: a NaN must be counted, not lost
   for (std::size_t f = 0; f < frames.size(); ++f) {
     fake::bvh_forward_kinematics(*clip, f, modes, p, r);
     for (std::size_t b = 0; b < kBoneCount; ++b) {
       const double e_m = glm::length(p[index[b]] - glm::dvec3(frames[f][b].position_m));
-      if (!std::isfinite(e_m)) ++non_finite;
-      worst_m = std::max(worst_m, e_m);
+      worst_m = proprio::test::WorseOf(worst_m, e_m);
       // Leaves and single-child bones keep the pose's own rotation (a rigid pose needs no fit).
       const glm::dmat3 want = glm::mat3_cast(glm::dquat(frames[f][b].orientation));
       for (int c = 0; c < 3; ++c) {
         const double e_rot = glm::length(r[index[b]][c] - want[c]);
-        if (!std::isfinite(e_rot)) ++non_finite;
-        worst_rot = std::max(worst_rot, e_rot);
+        worst_rot = proprio::test::WorseOf(worst_rot, e_rot);
       }
     }
   }
-  EXPECT_EQ(non_finite, 0) << "non-finite joint positions or rotations after the round trip";
   EXPECT_LT(worst_m, 0.001) << "worst joint position error " << worst_m << " m";
   EXPECT_LT(worst_rot, 1e-3) << "worst rotation column error " << worst_rot;
 }

@@ -21,6 +21,7 @@
 #include "proprio/daemon/control.hpp"
 #include "proprio/drivers/fake/bvh.hpp"
 #include "proprio_test/ring.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::test {
 namespace {
@@ -230,7 +231,7 @@ TEST(RecordRealTime, TheBodyFacesTheIdlePersonFromTheFirstTrackedPose) {
     const double heading = r[static_cast<std::size_t>(heading_col)];
     // std::max would keep worst over a NaN: a row without a real heading must fail.
     ASSERT_TRUE(std::isfinite(heading)) << "row " << i;
-    worst_deg = std::max(worst_deg, std::fabs(heading));
+    worst_deg = proprio::test::WorseOf(worst_deg, std::fabs(heading));
   }
   EXPECT_LT(worst_deg, 8.0) << "the pelvis heading strays from the person's facing";
 }

@@ -14,6 +14,7 @@
 #include "proprio/drivers/fake/bvh_motion.hpp"
 #include "proprio_test/temp_dir.hpp"
 #include "shared_data.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace fs = std::filesystem;
 using namespace proprio::drivers::fake;
@@ -110,11 +111,10 @@ TEST_P(BvhReplayVsScorer, DevicePosesEqualBvhEvalExport) {
       const glm::vec3 pos{row[sparse.col(p + "_px")], row[sparse.col(p + "_py")], row[sparse.col(p + "_pz")]};
       const glm::quat q{static_cast<float>(row[sparse.col(p + "_qw")]), static_cast<float>(row[sparse.col(p + "_qx")]),
                         static_cast<float>(row[sparse.col(p + "_qy")]), static_cast<float>(row[sparse.col(p + "_qz")])};
-      // A NaN would vanish in std::max; count it as infinitely wrong.
       const double err_mm = 1000.0 * static_cast<double>(glm::length(poses[d]->position_m - pos));
       const double err_deg = angle_deg(poses[d]->orientation, q);
-      worst_mm = std::max(worst_mm, std::isfinite(err_mm) ? err_mm : HUGE_VAL);
-      worst_deg = std::max(worst_deg, std::isfinite(err_deg) ? err_deg : HUGE_VAL);
+      worst_mm = proprio::test::WorseOf(worst_mm, err_mm);
+      worst_deg = proprio::test::WorseOf(worst_deg, err_deg);
     }
     label_match += to_string(t.posture) == gt.text[f][state_col] ? 1 : 0;
   }
@@ -219,7 +219,7 @@ TEST(BvhReplay, JoinsAMovingClipWithoutAnAccelerationSpike) {
     job.out = &s;
     ASSERT_TRUE(job.Run());
     ASSERT_FALSE(s.clipped) << "at t=" << t;
-    worst = std::max(worst, std::abs(glm::length(s.truth.acc_mps2) - kGravity_mps2));
+    worst = proprio::test::WorseOf(worst, std::abs(glm::length(s.truth.acc_mps2) - kGravity_mps2));
   }
   std::printf("walk clip join: worst |acc| - g = %.2f m/s^2\n", static_cast<double>(worst));
   EXPECT_LT(worst, 15.0f);  // a brisk walk reaches ~+-5 m/s^2 vertically

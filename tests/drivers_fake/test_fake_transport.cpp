@@ -6,6 +6,7 @@
 
 #include "proprio/drivers/fake/fake_rig.hpp"
 #include "proprio/drivers/fake/scenarios.hpp"
+#include "proprio_test/worst.hpp"
 
 using namespace proprio::drivers;
 using namespace proprio::drivers::fake;
@@ -193,7 +194,7 @@ TEST(FakeRig, TrackingChannelIsTheTruthPlusSmallNoise) {
     EXPECT_EQ(poses[0].role, DeviceRole::head);
     EXPECT_EQ(poses[2].role, DeviceRole::right_hand);
     const double e = 1000.0 * glm::length(poses[0].T_world_device.position_m - truth.T_world_head.position_m);
-    worst_mm = std::max(worst_mm, e);
+    worst_mm = proprio::test::WorseOf(worst_mm, e);
     sum_mm += e;
     ++n;
   }

@@ -10,6 +10,7 @@
 #include "proprio/drivers/fake/scenarios.hpp"
 #include "proprio/drivers/parser_factory.hpp"
 #include "proprio/drivers/sony/psmove_parser.hpp"
+#include "proprio_test/worst.hpp"
 
 using namespace proprio::drivers;
 using namespace proprio::drivers::fake;
@@ -80,11 +81,11 @@ RoundTrip round_trip(FakeHidTransport& t, ImuParser& parser, const ImuModel& mod
       const glm::vec3 acc_expect = f.reading.acc_mps2 - (bias_in_config ? model.acc.bias : glm::vec3{0.0f});
       const glm::vec3 gyr_expect = f.reading.gyr_radps - (bias_in_config ? model.gyr.bias : glm::vec3{0.0f});
       for (int a = 0; a < 3; ++a) {
-        rt.worst_acc_lsb = std::max(rt.worst_acc_lsb, double(std::abs(p.acc_mps2[a] - acc_expect[a]) / model.acc.lsb));
-        rt.worst_gyr_lsb = std::max(rt.worst_gyr_lsb, double(std::abs(p.gyr_radps[a] - gyr_expect[a]) / model.gyr.lsb));
+        rt.worst_acc_lsb = proprio::test::WorseOf(rt.worst_acc_lsb, double(std::abs(p.acc_mps2[a] - acc_expect[a]) / model.acc.lsb));
+        rt.worst_gyr_lsb = proprio::test::WorseOf(rt.worst_gyr_lsb, double(std::abs(p.gyr_radps[a] - gyr_expect[a]) / model.gyr.lsb));
         // ZCM1 sends one magnetometer reading per report (the newer half-frame's).
         const glm::vec3 mag_expect = fr.samples[out.count - 1].reading.mag_uT;
-        if (model.has_mag) rt.worst_mag_uT = std::max(rt.worst_mag_uT, double(std::abs(p.mag_uT[a] - mag_expect[a])));
+        if (model.has_mag) rt.worst_mag_uT = proprio::test::WorseOf(rt.worst_mag_uT, double(std::abs(p.mag_uT[a] - mag_expect[a])));
       }
       // Sample times on the device clock: only the spacing is comparable.
       if (!have_t0) {
@@ -93,7 +94,7 @@ RoundTrip round_trip(FakeHidTransport& t, ImuParser& parser, const ImuModel& mod
         fake_t0 = f.truth.t_ns;
       }
       if (i + 1 == out.count || !model.has_mag)  // PS Move: only the newer half-frame has a sent time
-        rt.worst_dt_ns = std::max(rt.worst_dt_ns, std::abs(double((p.t_ns - parser_t0) - (f.truth.t_ns - fake_t0))));
+        rt.worst_dt_ns = proprio::test::WorseOf(rt.worst_dt_ns, std::abs(double((p.t_ns - parser_t0) - (f.truth.t_ns - fake_t0))));
       ++rt.samples;
     }
   }

@@ -3,25 +3,22 @@
 #include <gtest/gtest.h>
 
 #include "proprio/fusion/fast_math.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::fusion {
 namespace {
 
 TEST(FastMath, Atan2MatchesLibmEverywhere) {
   float worst = 0.0f;
-  int non_finite = 0;
   for (int i = 0; i < 3600; ++i) {
     const float a = static_cast<float>(i) * 0.1f * kDegToRad - kPi;
     for (const float r : {1e-3f, 1.0f, 50.0f}) {
       const float y = r * std::sin(a);
       const float x = r * std::cos(a);
       const float err = std::fabs(wrap_pi(fast_atan2(y, x) - std::atan2(y, x)));
-      // fmax drops a NaN, so a non-finite result must fail here and not vanish from `worst`.
-      if (!std::isfinite(err)) ++non_finite;
-      worst = std::fmax(worst, err);
+      worst = proprio::test::WorseOf(worst, err);
     }
   }
-  EXPECT_EQ(non_finite, 0);
   EXPECT_LT(worst, 2e-5f);
   EXPECT_EQ(fast_atan2(0.0f, 0.0f), 0.0f);
 }

@@ -8,6 +8,7 @@
 #include "proprio/fusion/imu_filter.hpp"
 #include "proprio/fusion/madgwick.hpp"
 #include "synthetic.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::fusion {
 namespace {
@@ -34,8 +35,8 @@ TEST(ImuFilterSynthetic, ConstantRatesPerAxisAreTracked) {
       const float t = static_cast<float>(i) * 0.0035f;
       const glm::quat truth = glm::normalize(kTilted * glm::angleAxis(1.5f * t, glm::normalize(w)));
       f.update(make_sample(i * kDt285Hz_ns, truth, w));
-      worst_9d = std::fmax(worst_9d, angle_deg(f.quat_9d(), truth));
-      worst_incl_6d = std::fmax(worst_incl_6d, inclination_deg(f.quat_6d(), truth));
+      worst_9d = proprio::test::WorseOf(worst_9d, angle_deg(f.quat_9d(), truth));
+      worst_incl_6d = proprio::test::WorseOf(worst_incl_6d, inclination_deg(f.quat_6d(), truth));
     }
     EXPECT_LT(worst_9d, 0.5f) << "axis " << axis;
     EXPECT_LT(worst_incl_6d, 0.5f) << "axis " << axis;
@@ -81,7 +82,7 @@ TEST(ImuFilterSynthetic, MagneticStepIsRejected) {
     f.update(make_sample(i * kDt285Hz_ns, truth, w, glm::vec3(0.0f),
                          step ? disturbed : test::kFieldEnu_uT));
     if (step && t < 30.1f && f.flags().mag_disturbed) flagged = true;
-    if (step) worst_after = std::fmax(worst_after, heading_deg(f.quat_9d(), truth));
+    if (step) worst_after = proprio::test::WorseOf(worst_after, heading_deg(f.quat_9d(), truth));
   }
   EXPECT_TRUE(flagged);
   EXPECT_LT(worst_after, 1.0f);
@@ -106,8 +107,8 @@ TEST(ImuFilterSynthetic, LinearAccelerationBurstsDoNotTilt) {
     f.update(s);
     baseline.update(s, false);
     if (t > 5.0f) {
-      worst = std::fmax(worst, inclination_deg(f.quat_6d(), kTilted));
-      worst_baseline = std::fmax(worst_baseline, inclination_deg(baseline.quat(), kTilted));
+      worst = proprio::test::WorseOf(worst, inclination_deg(f.quat_6d(), kTilted));
+      worst_baseline = proprio::test::WorseOf(worst_baseline, inclination_deg(baseline.quat(), kTilted));
     }
   }
   std::printf("burst tilt: ours %.2f deg, Madgwick %.2f deg\n", static_cast<double>(worst),
@@ -136,7 +137,7 @@ TEST(ImuFilterSynthetic, IrregularIntervalsAndDroppedSamples) {
     const float t = static_cast<float>(t_ns) * 1e-9f;
     const glm::quat truth = glm::normalize(kTilted * glm::angleAxis(rate * t, axis));
     f.update(make_sample(t_ns, truth, rate * axis));
-    if (t > 1.0f) worst = std::fmax(worst, angle_deg(f.quat_9d(), truth));
+    if (t > 1.0f) worst = proprio::test::WorseOf(worst, angle_deg(f.quat_9d(), truth));
   }
   EXPECT_LT(worst, 1.0f);
 }

@@ -8,6 +8,7 @@
 #include "proprio/ik/arm_ik.hpp"
 #include "proprio/ik/hand_offset.hpp"
 #include "proprio/ik/skeleton.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -71,7 +72,7 @@ TEST(ArmSweep, NoElbowFlipAlongAHorizontalArc) {
     in.forearm_dir = glm::normalize(glm::vec3(-0.3f * std::sin(a), -0.5f, 0.8f * std::cos(a)));
     ArmOutput out;
     ASSERT_TRUE(solver.Run(in, out));
-    if (!first) max_jump = std::max(max_jump, glm::length(out.elbow_m - last_elbow));
+    if (!first) max_jump = proprio::test::WorseOf(max_jump, glm::length(out.elbow_m - last_elbow));
     last_elbow = out.elbow_m;
     first = false;
     // Rigid away from full reach; within the soft IK's last soft_m the bones may stretch,
@@ -123,7 +124,7 @@ TEST(ArmSweep, StraightArmHintThroughTheLineTurnsTheElbowGradually) {
       in.forearm_dir = glm::normalize(-axis + k * side);
       ASSERT_TRUE(solver.Run(in, out));
       if (i == 0) first = out.elbow_m;
-      else max_step = std::max(max_step, glm::length(out.elbow_m - last));
+      else max_step = proprio::test::WorseOf(max_step, glm::length(out.elbow_m - last));
       last = out.elbow_m;
     }
     travel = glm::length(last - first);
@@ -155,7 +156,7 @@ TEST(ArmSweep, NoFlipWhenThePoleLinesUpWithTheArm) {
     in.forearm_dir = {0.0f, 1.0f, 0.0f};
     ArmOutput out;
     ASSERT_TRUE(solver.Run(in, out));
-    if (i > 0) max_jump = std::max(max_jump, glm::length(out.elbow_m - last));
+    if (i > 0) max_jump = proprio::test::WorseOf(max_jump, glm::length(out.elbow_m - last));
     last = out.elbow_m;
     // The elbow follows the hand on every frame (a stuck elbow would pass the jump bound):
     // both bones keep their lengths.

@@ -15,6 +15,7 @@
 #include "proprio/ik/hand_offset.hpp"
 #include "proprio/ik/skeleton.hpp"
 #include "proprio/ik/skeleton_pose.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -136,7 +137,7 @@ TEST_F(ArmTwist, RollSweepHasNoDiscontinuity) {
       p.hand = glm::angleAxis(static_cast<float>(deg) * kDeg, fore) * base.hand;
       const float t = Solve(solver, side, p).forearm_twist_rad;
       if (deg == -170) first = t;
-      else max_step = std::max(max_step, std::fabs(t - last));
+      else max_step = proprio::test::WorseOf(max_step, std::fabs(t - last));
       last = t;
     }
     EXPECT_LT(max_step, 1.0f * kDeg) << "side " << side << ": 1 deg of roll, 0.5 deg of twist per step";
@@ -157,7 +158,7 @@ TEST_F(ArmTwist, RollThroughHalfATurnDoesNotFlipTheForearm) {
     p.hand = glm::angleAxis(static_cast<float>(deg) * kDeg, fore) * base.hand;
     const float t = Solve(solver, 1, p).forearm_twist_rad;
     if (deg == 150) first = t;
-    else max_step = std::max(max_step, std::fabs(t - last));
+    else max_step = proprio::test::WorseOf(max_step, std::fabs(t - last));
     last = t;
   }
   EXPECT_LT(max_step, 1.0f * kDeg);
@@ -189,7 +190,7 @@ TEST_F(ArmTwist, RollTo260DegAndBackStaysUnwrappedAndReturns) {
       p.hand = glm::angleAxis(static_cast<float>(sweep[i]) * kDeg, fore) * base.hand;
       const float t = Solve(solver, side, p).forearm_twist_rad;
       if (i == 0) first = t;
-      else max_step = std::max(max_step, std::fabs(t - last));
+      else max_step = proprio::test::WorseOf(max_step, std::fabs(t - last));
       high = std::max(high, t);
       low = std::min(low, t);
       last = t;
@@ -301,7 +302,7 @@ TEST(ArmTwistSolver, ForearmBoneFollowsARollTo260DegAndBackWithoutAFlip) {
   for (int d = 258; d >= 0; d -= 2) sweep.push_back(d);
   for (int d : sweep) {
     const glm::quat q = run(f++, static_cast<float>(d) * kDeg);
-    max_turn = std::max(max_turn, 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(q, last)))));
+    max_turn = proprio::test::WorseOf(max_turn, 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(q, last)))));
     last = q;
     peak = std::min(peak, BoneTwist(out, q_heading, Bone::rightLowerArm, Bone::rightHand) - twist0);
   }

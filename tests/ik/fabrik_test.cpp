@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "proprio/ik/fabrik.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -30,7 +31,7 @@ float MaxBend(const std::array<glm::vec3, 5>& p, const glm::vec3& base) {
   for (std::size_t i = 1; i + 1 < p.size(); ++i) {
     const glm::vec3 a = glm::normalize(p[i] - p[i - 1]);
     const glm::vec3 b = glm::normalize(p[i + 1] - p[i]);
-    worst = std::max(worst, std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f)));
+    worst = proprio::test::WorseOf(worst, std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f)));
   }
   return worst;
 }
@@ -94,7 +95,7 @@ float MaxOffLine(const std::array<glm::vec3, 5>& p) {
   float worst = 0.0f;
   for (std::size_t i = 1; i < 4; ++i) {
     const glm::vec3 d = p[i] - p[0];
-    worst = std::max(worst, glm::length(d - u * glm::dot(d, u)));
+    worst = proprio::test::WorseOf(worst, glm::length(d - u * glm::dot(d, u)));
   }
   return worst;
 }

@@ -9,6 +9,7 @@
 
 #include "proprio/ik/body_solver.hpp"
 #include "marker_config.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -34,7 +35,7 @@ struct FootTrack {
   void Update(bool planted, const glm::vec3& ankle) {
     planted_frames += planted ? 1 : 0;
     if (planted && was_planted) {
-      max_slide_m = std::max(max_slide_m, glm::length(glm::vec2(ankle.x - planted_at.x, ankle.z - planted_at.z)));
+      max_slide_m = proprio::test::WorseOf(max_slide_m, glm::length(glm::vec2(ankle.x - planted_at.x, ankle.z - planted_at.z)));
     } else if (planted) {
       planted_at = ankle;
     } else if (was_planted) {
@@ -321,7 +322,7 @@ float MaxPelvisLagWhileWalking(const BodySolverConfig& cfg) {
     EXPECT_TRUE(solver.Run(Frame(f, head, b), out));
     const glm::vec3 pelvis = out.joints_world[index(Bone::hips)].position_m;
     const glm::vec3 neck = out.joints_world[index(Bone::neck)].position_m;
-    if (tw > 1.0f) max_lag_m = std::max(max_lag_m, pelvis.z - neck.z);  // walking towards -z
+    if (tw > 1.0f) max_lag_m = proprio::test::WorseOf(max_lag_m, pelvis.z - neck.z);  // walking towards -z
   }
   return max_lag_m;
 }

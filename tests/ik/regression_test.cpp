@@ -19,6 +19,7 @@
 
 #include "proprio/ik/body_solver.hpp"
 #include "proprio/ik/io/sparse_csv.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -118,7 +119,7 @@ TEST(SharedClipRegression, MpjpeStaysWithinThresholds) {
         const glm::vec3 a = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
         const bool planted = solver.diagnostics().foot_planted[s];
         if (planted && was_planted[s]) {
-          max_slide_m = std::max(max_slide_m, std::hypot(a.x - planted_at[s].x, a.z - planted_at[s].z));
+          max_slide_m = proprio::test::WorseOf(max_slide_m, std::hypot(a.x - planted_at[s].x, a.z - planted_at[s].z));
         } else if (planted) {
           planted_at[s] = a;
         }

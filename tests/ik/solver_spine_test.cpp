@@ -14,6 +14,7 @@
 #include "proprio/ik/body_solver.hpp"
 #include "proprio/ik/bone_frames.hpp"
 #include "marker_config.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -42,7 +43,7 @@ TEST(Spine, WalkerSpineStaysOnThePelvisNeckLine) {
     const glm::vec3 u = glm::normalize(neck - pelvis);
     for (Bone j : {Bone::spine, Bone::chest, Bone::upperChest}) {
       const glm::vec3 d = out.joints_world[index(j)].position_m - pelvis;
-      worst_m = std::max(worst_m, glm::length(d - u * glm::dot(d, u)));
+      worst_m = proprio::test::WorseOf(worst_m, glm::length(d - u * glm::dot(d, u)));
     }
   }
   EXPECT_LT(worst_m, 0.005f);
@@ -68,7 +69,7 @@ float MaxSpineBend(const BodyOutput& out) {
   for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
     const glm::vec3 a = glm::normalize(out.joints_world[index(chain[i])].position_m - out.joints_world[index(chain[i - 1])].position_m);
     const glm::vec3 c = glm::normalize(out.joints_world[index(chain[i + 1])].position_m - out.joints_world[index(chain[i])].position_m);
-    worst = std::max(worst, std::acos(std::clamp(glm::dot(a, c), -1.0f, 1.0f)));
+    worst = proprio::test::WorseOf(worst, std::acos(std::clamp(glm::dot(a, c), -1.0f, 1.0f)));
   }
   return worst;
 }
@@ -120,16 +121,16 @@ void CheckBendLimitAndExactHead(float limit_rad, bool at_limit) {
       const glm::vec3 mid{hs.x, 0.5f * dims.height_m, hs.z};
       ASSERT_TRUE(solver.Run(StillFrame(f, hs, q, mid + glm::vec3(-0.2f, 0, 0), mid + glm::vec3(0.2f, 0, 0)), out));
       if (!posed) continue;
-      worst_bend = std::max(worst_bend, MaxSpineBend(out));
+      worst_bend = proprio::test::WorseOf(worst_bend, MaxSpineBend(out));
       const glm::vec3 head = out.joints_world[index(Bone::head)].position_m;
       const glm::vec3 want = Pose{hs, glm::normalize(q)}.transform_point(head_in_headset_m);
-      worst_head_m = std::max(worst_head_m, glm::length(head - want));
+      worst_head_m = proprio::test::WorseOf(worst_head_m, glm::length(head - want));
       // The neck hangs exactly below the head along the head's up axis: the chain's end is exact.
       const glm::vec3 neck_want = head - q * glm::vec3(0.0f, dims.head_joint_height_m - dims.neck_height_m, 0.0f);
-      worst_neck_m = std::max(worst_neck_m, glm::length(out.joints_world[index(Bone::neck)].position_m - neck_want));
+      worst_neck_m = proprio::test::WorseOf(worst_neck_m, glm::length(out.joints_world[index(Bone::neck)].position_m - neck_want));
       for (std::size_t i = 0; i < 4; ++i) {
         const float len = glm::length(out.joints_world[index(chain[i + 1])].position_m - out.joints_world[index(chain[i])].position_m);
-        worst_len_m = std::max(worst_len_m, std::fabs(len - spine_len[i]));
+        worst_len_m = proprio::test::WorseOf(worst_len_m, std::fabs(len - spine_len[i]));
       }
     }
     std::printf("limit %.2f, %-24s max bend %.3f rad\n", static_cast<double>(limit_rad), c.name,

@@ -12,6 +12,7 @@
 #include "marker_config.hpp"
 #include "proprio/ik/bone_frames.hpp"
 #include "proprio/ik/foot_stepper.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::ik {
 namespace {
@@ -158,7 +159,7 @@ int SolverTurnLifts(float turn_rad, const BodySolverConfig& cfg, float* heading_
     for (std::size_t s = 0; s < 2; ++s) {
       const glm::vec3 a = out.joints_world[index(s == 0 ? Bone::leftFoot : Bone::rightFoot)].position_m;
       if (planted[s] && lifts.was[s]) {
-        max_slide_m = std::max(max_slide_m, std::hypot(a.x - planted_at[s].x, a.z - planted_at[s].z));
+        max_slide_m = proprio::test::WorseOf(max_slide_m, std::hypot(a.x - planted_at[s].x, a.z - planted_at[s].z));
       } else if (planted[s]) {
         planted_at[s] = a;
       }

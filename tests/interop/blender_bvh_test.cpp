@@ -12,8 +12,6 @@
 
 #include <sys/stat.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -24,6 +22,7 @@
 #include "daemon_process.hpp"
 #include "proprio/drivers/fake/bvh.hpp"
 #include "proprio/ik/bones.hpp"
+#include "proprio_test/worst.hpp"
 
 namespace proprio::test {
 namespace {
@@ -32,9 +31,6 @@ using nlohmann::json;
 namespace fake = drivers::fake;
 
 std::string clip_path() { return mocap_clip("cmu_002_06"); }
-
-// The worse of two errors, a NaN being the worst (std::max would keep the old value over it).
-double WorseOf(double worst, double e) { return std::isfinite(e) ? std::max(worst, e) : HUGE_VAL; }
 
 // PROPRIO_BLENDER if set, else `blender` on PATH; empty when there is none.
 std::string find_blender() {
@@ -194,10 +190,10 @@ TEST_F(BlenderImport, RecordedBvhImportsAsOurSkeletonWithOurJointPositions) {
     for (const auto& bone : ik::kBones) {
       const std::string name(bone.name);
       const glm::dvec3 head = from_blender(frame.at("heads").at(name));
-      parser_worst_m = WorseOf(parser_worst_m, glm::length(head - p[joint(name)]));
+      parser_worst_m = proprio::test::WorseOf(parser_worst_m, glm::length(head - p[joint(name)]));
       if (frame.at("tails").contains(name)) {  // a leaf: its tail is the End Site
         const glm::dvec3 end = from_blender(frame.at("tails").at(name));
-        parser_worst_m = WorseOf(parser_worst_m, glm::length(end - p[joint(name + "_End")]));
+        parser_worst_m = proprio::test::WorseOf(parser_worst_m, glm::length(end - p[joint(name + "_End")]));
         ++ends;
       }
     }
@@ -207,7 +203,7 @@ TEST_F(BlenderImport, RecordedBvhImportsAsOurSkeletonWithOurJointPositions) {
     ASSERT_EQ(solved[f].size(), 17u) << "joints-csv row " << f;
     for (std::size_t k = 0; k < 17; ++k) {
       const double e = glm::length(from_blender(frame.at("heads").at(scored[k])) - solved[f][k]);
-      if (k < 5) torso_worst_m = WorseOf(torso_worst_m, e);
+      if (k < 5) torso_worst_m = proprio::test::WorseOf(torso_worst_m, e);
       scored_sum_m += e;
     }
   }
