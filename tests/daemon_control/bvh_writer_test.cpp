@@ -4,7 +4,6 @@
 // Blender's importer reads.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>

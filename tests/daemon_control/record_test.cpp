@@ -229,8 +229,6 @@ TEST(RecordRealTime, TheBodyFacesTheIdlePersonFromTheFirstTrackedPose) {
     const auto& r = rows[i];
     ASSERT_GT(r.size(), static_cast<std::size_t>(heading_col)) << "row " << i << " has no heading cell";
     const double heading = r[static_cast<std::size_t>(heading_col)];
-    // std::max would keep worst over a NaN: a row without a real heading must fail.
-    ASSERT_TRUE(std::isfinite(heading)) << "row " << i;
     worst_deg = proprio::test::WorseOf(worst_deg, std::fabs(heading));
   }
   EXPECT_LT(worst_deg, 8.0) << "the pelvis heading strays from the person's facing";
